@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: MIT
+# Google Benchmark programs; they land in build/bin with the other executables.
+add_executable(rollsim_grid_bench grid_bench.cpp)
+target_link_libraries(rollsim_grid_bench PRIVATE rollsim_io benchmark::benchmark rollsim_warnings)

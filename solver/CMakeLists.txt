@@ -1,0 +1,30 @@
+# SPDX-License-Identifier: MIT
+# rollsim_numerics: the numerics (no JSON, no HDF5). rollsim_io: files. rollsim: the command line.
+add_library(rollsim_numerics
+  grid/body.cpp
+  grid/c_o_grid.cpp
+  grid/deformation.cpp
+  grid/grid_spec.cpp
+  grid/metrics.cpp
+  grid/quality.cpp
+  grid/stretching.cpp
+)
+target_include_directories(rollsim_numerics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rollsim_numerics
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE rollsim_warnings)
+
+add_library(rollsim_io
+  io/atomic_file.cpp
+  io/grid_hdf5.cpp
+  io/hdf5_file.cpp
+  io/plot3d.cpp
+  io/vtk_writer.cpp
+)
+target_include_directories(rollsim_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(rollsim_io
+  PUBLIC rollsim_numerics ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json
+  PRIVATE rollsim_warnings)
+
+add_executable(rollsim app/main.cpp app/grid_command.cpp)
+target_link_libraries(rollsim PRIVATE rollsim_io CLI11::CLI11 rollsim_warnings)

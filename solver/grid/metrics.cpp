@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: MIT
+#include "grid/metrics.hpp"
+
+namespace rollsim::grid {
+namespace {
+
+// Face a-b-c-d in counter-clockwise order seen from the side it points to.
+Vec3 face_vector(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return 0.5 * (c - a).cross(d - b);
+}
+
+Vec3 face_centre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return 0.25 * (a + b + c + d);
+}
+
+struct Quad {
+  Vec3 a, b, c, d;
+};
+
+// The three face families at node (i, j, k), each in the orientation of its positive index.
+Quad i_face(const Array3<Vec3>& x, int i, int j, int k) {
+  return {x(i, j, k), x(i, j + 1, k), x(i, j + 1, k + 1), x(i, j, k + 1)};
+}
+Quad j_face(const Array3<Vec3>& x, int i, int j, int k) {
+  return {x(i, j, k), x(i, j, k + 1), x(i + 1, j, k + 1), x(i + 1, j, k)};
+}
+Quad k_face(const Array3<Vec3>& x, int i, int j, int k) {
+  return {x(i, j, k), x(i + 1, j, k), x(i + 1, j + 1, k), x(i, j + 1, k)};
+}
+
+Vec3 vector_of(const Quad& f) { return face_vector(f.a, f.b, f.c, f.d); }
+
+// x_c . S over a face, with x measured from `origin` to keep round-off small.
+double flux_of_position(const Quad& f, const Vec3& origin) {
+  return (face_centre(f.a, f.b, f.c, f.d) - origin).dot(vector_of(f));
+}
+
+}  // namespace
+
+Metrics compute_metrics(const Array3<Vec3>& x) {
+  const int ni = x.ni();
+  const int nj = x.nj();
+  const int nk = x.nk();
+  Metrics m{Array3<Vec3>(ni, nj - 1, nk - 1, Vec3::Zero()),
+            Array3<Vec3>(ni - 1, nj, nk - 1, Vec3::Zero()),
+            Array3<Vec3>(ni - 1, nj - 1, nk, Vec3::Zero()),
+            Array3<double>(ni - 1, nj - 1, nk - 1, 0.0)};
+#pragma omp parallel for
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < nj; ++j) {
+      for (int i = 0; i < ni; ++i) {
+        if (j < nj - 1 && k < nk - 1) m.face_i(i, j, k) = vector_of(i_face(x, i, j, k));
+        if (i < ni - 1 && k < nk - 1) m.face_j(i, j, k) = vector_of(j_face(x, i, j, k));
+        if (i < ni - 1 && j < nj - 1) m.face_k(i, j, k) = vector_of(k_face(x, i, j, k));
+      }
+    }
+  }
+#pragma omp parallel for
+  for (int k = 0; k < nk - 1; ++k) {
+    for (int j = 0; j < nj - 1; ++j) {
+      for (int i = 0; i < ni - 1; ++i) {
+        const Vec3& o = x(i, j, k);
+        const double sum =
+            flux_of_position(i_face(x, i + 1, j, k), o) - flux_of_position(i_face(x, i, j, k), o) +
+            flux_of_position(j_face(x, i, j + 1, k), o) - flux_of_position(j_face(x, i, j, k), o) +
+            flux_of_position(k_face(x, i, j, k + 1), o) - flux_of_position(k_face(x, i, j, k), o);
+        m.volume(i, j, k) = sum / 3.0;
+      }
+    }
+  }
+  return m;
+}
+
+Vec3 closure_vector(const Metrics& m, int i, int j, int k) {
+  return m.face_i(i + 1, j, k) - m.face_i(i, j, k) + m.face_j(i, j + 1, k) - m.face_j(i, j, k) +
+         m.face_k(i, j, k + 1) - m.face_k(i, j, k);
+}
+
+double boundary_enclosed_volume(const Array3<Vec3>& x) {
+  const int ni = x.ni();
+  const int nj = x.nj();
+  const int nk = x.nk();
+  const Vec3 origin = x(0, 0, 0);
+  double sum = 0.0;
+  for (int k = 0; k < nk - 1; ++k) {
+    for (int j = 0; j < nj - 1; ++j) {
+      sum += flux_of_position(i_face(x, ni - 1, j, k), origin) -
+             flux_of_position(i_face(x, 0, j, k), origin);
+    }
+  }
+  for (int k = 0; k < nk - 1; ++k) {
+    for (int i = 0; i < ni - 1; ++i) {
+      sum += flux_of_position(j_face(x, i, nj - 1, k), origin) -
+             flux_of_position(j_face(x, i, 0, k), origin);
+    }
+  }
+  for (int j = 0; j < nj - 1; ++j) {
+    for (int i = 0; i < ni - 1; ++i) {
+      sum += flux_of_position(k_face(x, i, j, nk - 1), origin) -
+             flux_of_position(k_face(x, i, j, 0), origin);
+    }
+  }
+  return sum / 3.0;
+}
+
+}  // namespace rollsim::grid

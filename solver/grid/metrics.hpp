@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+// Finite-volume metrics of a structured block of hexahedra: face area vectors and cell volumes.
+// Face vectors are half the cross product of the face diagonals, which closes every cell
+// exactly (the six outward vectors sum to zero), and the volume is the divergence theorem
+// applied to x over those faces, so volumes of neighbouring cells add up to the volume they
+// enclose together. A collapsed face (the apex line) gets a zero vector: it carries no flux.
+#pragma once
+
+#include "core/array3.hpp"
+#include "core/vec3.hpp"
+
+namespace rollsim::grid {
+
+struct Metrics {
+  Array3<Vec3> face_i;    // (ni, nj-1, nk-1): face at node plane i of cell column (j, k), +i
+  Array3<Vec3> face_j;    // (ni-1, nj, nk-1): face at node plane j, pointing +j
+  Array3<Vec3> face_k;    // (ni-1, nj-1, nk): face at node plane k, pointing +k
+  Array3<double> volume;  // (ni-1, nj-1, nk-1)
+};
+
+Metrics compute_metrics(const Array3<Vec3>& nodes);
+
+// Sum of the outward face vectors of cell (i, j, k); zero to round-off for a closed cell.
+Vec3 closure_vector(const Metrics& m, int i, int j, int k);
+
+// Volume enclosed by the block's six boundary surfaces (divergence theorem on the boundary
+// faces only), for comparison with the sum of the cell volumes.
+double boundary_enclosed_volume(const Array3<Vec3>& nodes);
+
+}  // namespace rollsim::grid

@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: MIT
+// The grid file (HDF5, layout in grid/README.md): node coordinates, the generator's settings,
+// the index conventions and the cell volumes, readable with h5py or h5dump alone.
+#pragma once
+
+#include <string>
+
+#include "grid/c_o_grid.hpp"
+#include "grid/deformation.hpp"
+
+namespace rollsim::io {
+
+inline constexpr long kGridLayoutVersion = 1;
+
+struct GridFile {
+  grid::CoGrid grid;  // nodes as stored (deflected by delta_deg if it is not zero)
+  grid::ElevonSpec elevon;
+  double delta_deg = 0.0;
+};
+
+// Written atomically (temporary file, fsync, rename).
+void write_grid_hdf5(const std::string& path, const GridFile& file);
+
+// Throws std::runtime_error naming the file and the missing or inconsistent item.
+GridFile read_grid_hdf5(const std::string& path);
+
+}  // namespace rollsim::io

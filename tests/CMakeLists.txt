@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: MIT
+include(GoogleTest)
+
+add_executable(rollsim_solver_tests
+  solver/body_test.cpp
+  solver/c_o_grid_test.cpp
+  solver/deformation_test.cpp
+  solver/grid_io_test.cpp
+  solver/metrics_test.cpp
+  solver/stretching_test.cpp
+)
+target_link_libraries(rollsim_solver_tests PRIVATE rollsim_io GTest::gtest_main rollsim_warnings)
+gtest_discover_tests(rollsim_solver_tests
+  EXTRA_ARGS --gtest_shuffle
+  PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2"
+  DISCOVERY_TIMEOUT 60)
+
+# The command line and the file formats, checked with tools that are not rollsim.
+add_test(NAME cli.grid_summary_and_files
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/grid_cli_test.sh $<TARGET_FILE:rollsim>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_grid)
