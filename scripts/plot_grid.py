@@ -6,6 +6,7 @@ Usage: scripts/plot_grid.py GRID.h5 OUT.png [--stations I,I,...]
 Reads the HDF5 layout of solver/grid/README.md with h5py only (no rollsim code).
 """
 import argparse
+import os
 
 import h5py
 import matplotlib
@@ -92,7 +93,7 @@ def main():
     ax.set_xlabel("x / c_r")
     ax.set_ylabel("y / c_r")
 
-    fig.suptitle(f"{args.grid}: {ni} x {nj} x {nk} points, delta = {delta:g} deg")
+    fig.suptitle(f"{os.path.basename(args.grid)}: {ni} x {nj} x {nk} points, delta = {delta:g} deg")
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
 
