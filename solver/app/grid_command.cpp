@@ -2,6 +2,7 @@
 #include "app/grid_command.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -60,6 +61,36 @@ nlohmann::json summary_json(const GridOptions& o,
           {"cut_cells", t.cut_cells}};
 }
 
+void print_summary(const grid::CoGrid& g, const grid::GridQuality& q, double delta_deg) {
+  const grid::CoGridTopology& t = g.topology;
+  std::printf(
+      "grid: %d x %d x %d points (%d from apex to trailing edge), %ld cells, delta %g deg\n",
+      t.ni,
+      t.nj,
+      t.nk,
+      t.i_trailing_edge + 1,
+      q.cells,
+      delta_deg);
+  std::printf(
+      "grid: cell volumes %.3g .. %.3g, %ld non-positive; skewness <= %.3f, aspect ratio <= %.0f\n",
+      q.volume_min,
+      q.volume_max,
+      q.nonpositive_volumes,
+      q.skewness_max,
+      q.aspect_ratio_max);
+  std::printf("grid: wall spacing %.3g .. %.3g; far field %.2f and outflow %.2f root chords away\n",
+              q.wall_spacing_min,
+              q.wall_spacing_max,
+              q.farfield_distance,
+              q.outflow_distance);
+  std::printf(
+      "grid: %ld zero-area faces (apex line), %d wake-cut cells per side, closure error %.1e\n",
+      q.degenerate_faces,
+      t.cut_cells,
+      q.closure_error_max);
+  std::fflush(stdout);
+}
+
 int run_grid(const GridOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   grid::GridSpec spec = grid::grid_preset(o.preset);
@@ -84,6 +115,7 @@ int run_grid(const GridOptions& o) {
   const grid::GridQuality quality =
       grid::assess_quality(file.grid.nodes, metrics, file.grid.topology);
 
+  print_summary(file.grid, quality, o.delta_deg);
   nlohmann::json summary = summary_json(o, file.grid, quality);
   if (quality.nonpositive_volumes > 0) {
     summary["wall_s"] = seconds_since(start);
