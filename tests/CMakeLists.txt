@@ -6,7 +6,11 @@ add_executable(rollsim_solver_tests
   solver/c_o_grid_test.cpp
   solver/deformation_test.cpp
   solver/grid_io_test.cpp
+  solver/jst_test.cpp
   solver/metrics_test.cpp
+  solver/muscl_test.cpp
+  solver/roe_test.cpp
+  solver/state_test.cpp
   solver/stretching_test.cpp
 )
 target_link_libraries(rollsim_solver_tests PRIVATE rollsim_io GTest::gtest_main rollsim_warnings)

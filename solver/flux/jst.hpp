@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: MIT
+// Jameson-Schmidt-Turkel central scheme for one face (testcase.md 5): the central flux, the
+// pressure sensor, the blended 2nd/4th-difference dissipation and Martinelli's directional
+// scaling of the spectral radius. The face's numerical flux is
+//
+//   F_{i+1/2} = jst_central_flux(w_i, w_{i+1}) - d_{i+1/2},
+//
+// d_{i+1/2} from jst_dissipation with lambda = (phi_i + phi_{i+1}) / 2, phi the Martinelli-scaled
+// cell radius in the face's direction, and nu = max(nu_i, nu_{i+1}) (jst_face_sensor).
+// The dissipation acts on the conservative variables with rho E in the energy component (as
+// design.md writes it), so the kernel needs nothing but the four Cons of the stencil.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "core/state.hpp"
+#include "core/vec3.hpp"
+
+namespace rollsim::flux {
+
+// The paper's symbols. No defaults here: the user's defaults (vis2 = 0.5, vis4 = 2) live in the
+// case, and from_vis is the one place that turns them into kappa2 and kappa4.
+struct JstCoeffs {
+  double kappa2;  // 2nd-difference (shock) coefficient, kappa2 = vis2
+  double kappa4;  // 4th-difference background coefficient, kappa4 = vis4 / 64
+
+  bool operator==(const JstCoeffs&) const = default;
+};
+
+// kappa2 = vis2, kappa4 = vis4 / 64 (testcase.md 5: vis4 = 2 is the classical 1/32).
+// Throws std::invalid_argument naming numerics.dissipation.vis2 or .vis4 if one is negative.
+inline JstCoeffs from_vis(double vis2, double vis4) {
+  // NaN is caught on its own: an ordered comparison with it raises FE_INVALID under FP traps.
+  const auto check = [](const char* name, double value) {
+    const std::string field = std::string("numerics.dissipation.") + name + ": ";
+    if (std::isnan(value)) throw std::invalid_argument(field + "is not a number");
+    if (value < 0.0) throw std::invalid_argument(field + std::to_string(value) + " is below 0");
+  };
+  check("vis2", vis2);
+  check("vis4", vis4);
+  return JstCoeffs{vis2, vis4 / 64.0};
+}
+
+// Martinelli's exponent zeta (Martinelli 1987): the usual choice.
+inline constexpr double kMartinelliZeta = 2.0 / 3.0;
+
+// The central part: the average of the two physical fluxes, (F(w_L) + F(w_R)) / 2, not the flux
+// of the average state. It is the same central part as roe_flux's, so the two schemes differ
+// only in their dissipation, and it is exact for a uniform state on any moving face.
+inline Cons jst_central_flux(const Prim& w_left,
+                             const Prim& w_right,
+                             const Vec3& area,
+                             double grid_normal_speed,
+                             const Gas& gas) {
+  return 0.5 * (euler_flux(w_left, area, grid_normal_speed, gas) +
+                euler_flux(w_right, area, grid_normal_speed, gas));
+}
+
+// nu_i = |p_{i+1} - 2 p_i + p_{i-1}| / (p_{i+1} + 2 p_i + p_{i-1}), in [0, 1) for p > 0;
+// zero for linear pressure, O(1) at a shock.
+inline double jst_pressure_sensor(double p_m1, double p0, double p_p1) {
+  const double outer = p_p1 + p_m1;  // summed first, so the sensor is symmetric bit for bit
+  return std::abs(outer - 2.0 * p0) / (outer + 2.0 * p0);
+}
+
+// The sensor at face i+1/2: the larger of its two cells' sensors (standard JST).
+inline double jst_face_sensor(double nu_i, double nu_ip1) { return std::max(nu_i, nu_ip1); }
+
+// d_{i+1/2} = lambda [eps2 (w_{i+1} - w_i) - eps4 (w_{i+2} - 3 w_{i+1} + 3 w_i - w_{i-1})]
+// with eps2 = kappa2 nu and eps4 = max(0, kappa4 - eps2): the background 4th difference
+// switches off where the shock term takes over. lambda is the scaled spectral radius of the
+// face (it carries the face area); nu is the face sensor.
+inline Cons jst_dissipation(const JstCoeffs& c,
+                            double lambda,
+                            double nu,
+                            const Cons& wm1,
+                            const Cons& w0,
+                            const Cons& wp1,
+                            const Cons& wp2) {
+  const double eps2 = c.kappa2 * nu;
+  const double eps4 = std::max(0.0, c.kappa4 - eps2);
+  // The third difference from first differences, (D+ + D-) - 2 D0: exactly zero for a uniform
+  // state and exactly antisymmetric under mirroring the stencil.
+  const Cons d_minus = w0 - wm1;
+  const Cons d0 = wp1 - w0;
+  const Cons d_plus = wp2 - wp1;
+  return lambda * (eps2 * d0 - eps4 * ((d_plus + d_minus) - 2 * d0));
+}
+
+// phi = lambda_dir (1 + (lambda_1 / lambda_dir)^zeta + (lambda_2 / lambda_dir)^zeta): the cell's
+// spectral radius in one direction scaled by those of the other two (Martinelli), written as
+// lambda_dir + lambda_dir^(1 - zeta) (lambda_1^zeta + lambda_2^zeta) so that it is finite (0)
+// for lambda_dir = 0. Equal radii give 3 lambda; it increases with each argument for zeta in
+// [0, 1]. The face value is the average of its two cells' phi.
+inline double martinelli_scaled_radius(double lambda_dir,
+                                       double lambda_other1,
+                                       double lambda_other2,
+                                       double zeta) {
+  return lambda_dir + std::pow(lambda_dir, 1.0 - zeta) *
+                          (std::pow(lambda_other1, zeta) + std::pow(lambda_other2, zeta));
+}
+
+}  // namespace rollsim::flux

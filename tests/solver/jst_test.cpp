@@ -1,0 +1,235 @@
+// SPDX-License-Identifier: MIT
+#include "flux/jst.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "random_states.hpp"
+
+namespace rollsim::flux {
+namespace {
+
+using rollsim::testing::random_prim;
+using rollsim::testing::random_vector;
+
+const Gas kGas;
+const JstCoeffs kPaper = from_vis(0.5, 2.0);
+
+Cons random_cons(std::mt19937& rng) { return to_cons(random_prim(rng), kGas); }
+
+TEST(Jst, FromVisIsThePaperConvention) {
+  const JstCoeffs c = from_vis(0.5, 2.0);
+  EXPECT_EQ(c.kappa2, 0.5);
+  EXPECT_EQ(c.kappa4, 1.0 / 32.0);
+  EXPECT_EQ(from_vis(0.5, 1.75).kappa4, 1.75 / 64.0);
+  EXPECT_EQ(from_vis(0.0, 0.0), (JstCoeffs{0.0, 0.0}));
+}
+
+TEST(Jst, FromVisRejectsNegativeCoefficientsNamingTheField) {
+  const auto message = [](double vis2, double vis4) {
+    try {
+      from_vis(vis2, vis4);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(-0.1, 2.0).find("numerics.dissipation.vis2"), std::string::npos);
+  EXPECT_NE(message(0.5, -1.0).find("numerics.dissipation.vis4: -1"), std::string::npos);
+  EXPECT_NE(message(0.5, std::nan("")).find("numerics.dissipation.vis4"), std::string::npos);
+}
+
+TEST(Jst, CentralFluxIsConsistent) {
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 500; ++trial) {
+    const Prim w = random_prim(rng);
+    const Vec3 S = random_vector(rng);
+    const double g = trial % 2 == 0 ? 0.0 : 0.4 * S.norm();
+    EXPECT_EQ(jst_central_flux(w, w, S, g, kGas), euler_flux(w, S, g, kGas));
+  }
+}
+
+TEST(Jst, CentralFluxAveragesThePhysicalFluxes) {
+  std::mt19937 rng(32);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Prim l = random_prim(rng);
+    const Prim r = random_prim(rng);
+    const Vec3 S = random_vector(rng);
+    const double g = -0.3;
+    const Cons expected = 0.5 * (euler_flux(l, S, g, kGas) + euler_flux(r, S, g, kGas));
+    EXPECT_LT((jst_central_flux(l, r, S, g, kGas) - expected).q.norm(), 1e-15 * expected.q.norm());
+    // ... and is conservative: the neighbour sees the opposite flux through -S.
+    EXPECT_EQ(jst_central_flux(r, l, -S, -g, kGas), -jst_central_flux(l, r, S, g, kGas));
+  }
+}
+
+TEST(Jst, DissipationOfAUniformStateIsExactlyZero) {
+  std::mt19937 rng(33);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Cons u = random_cons(rng);
+    EXPECT_EQ(jst_dissipation(kPaper, 2.5, 0.3, u, u, u, u), Cons());
+    EXPECT_EQ(jst_dissipation(kPaper, 2.5, 0.0, u, u, u, u), Cons());
+  }
+}
+
+TEST(Jst, FourthDifferenceVanishesOnLinearAndQuadraticData) {
+  std::mt19937 rng(34);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Cons a = random_cons(rng);
+    const Cons b = random_cons(rng);
+    const Cons q = random_cons(rng);
+    const auto w = [&](double i) { return a + i * b + (i * i) * q; };
+    const double lambda = 1.7;
+    // nu = 0: only the 4th-difference term, whose third difference of a quadratic is zero.
+    const Cons d = jst_dissipation(kPaper, lambda, 0.0, w(-1), w(0), w(1), w(2));
+    const double size = a.q.norm() + b.q.norm() + 4.0 * q.q.norm();
+    EXPECT_LT(d.q.norm(), 1e-14 * lambda * size) << "trial " << trial;
+    // nu > 0: what is left is the 2nd-difference term, lambda eps2 (w_{i+1} - w_i).
+    const double nu = 0.02;
+    const Cons d2 = jst_dissipation(kPaper, lambda, nu, w(-1), w(0), w(1), w(2));
+    const Cons expected = (lambda * kPaper.kappa2 * nu) * (w(1) - w(0));
+    EXPECT_LT((d2 - expected).q.norm(), 1e-14 * lambda * size) << "trial " << trial;
+  }
+}
+
+TEST(Jst, DissipationMatchesTheFormulaAndIsLinearInLambda) {
+  std::mt19937 rng(35);
+  const Cons wm1 = random_cons(rng);
+  const Cons w0 = random_cons(rng);
+  const Cons wp1 = random_cons(rng);
+  const Cons wp2 = random_cons(rng);
+  const double nu = 0.01;
+  const double eps2 = 0.5 * nu;
+  const double eps4 = 1.0 / 32.0 - eps2;
+  const Vec5 expected =
+      3.0 * (eps2 * (wp1.q - w0.q) - eps4 * (wp2.q - 3.0 * wp1.q + 3.0 * w0.q - wm1.q));
+  const Cons d = jst_dissipation(kPaper, 3.0, nu, wm1, w0, wp1, wp2);
+  EXPECT_LT((d.q - expected).norm(), 1e-14 * expected.norm());
+  const Cons d2 = jst_dissipation(kPaper, 6.0, nu, wm1, w0, wp1, wp2);
+  EXPECT_LT((d2 - 2.0 * d).q.norm(), 1e-14 * d.q.norm());
+}
+
+TEST(Jst, MirroredStencilGivesExactlyTheOppositeDissipation) {
+  std::mt19937 rng(36);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Cons wm1 = random_cons(rng);
+    const Cons w0 = random_cons(rng);
+    const Cons wp1 = random_cons(rng);
+    const Cons wp2 = random_cons(rng);
+    const Cons d = jst_dissipation(kPaper, 1.3, 0.04, wm1, w0, wp1, wp2);
+    const Cons m = jst_dissipation(kPaper, 1.3, 0.04, wp2, wp1, w0, wm1);
+    EXPECT_EQ(m, -d) << "trial " << trial;
+  }
+}
+
+TEST(Jst, SecondDifferenceTermDampsAStep) {
+  // A step at the face with a strong sensor: d has the sign of the jump, so F_c - d is the
+  // central flux minus a positive viscosity times the jump.
+  const Cons lo = to_cons(Prim(1.0, Vec3(0.5, 0.0, 0.0), 1.0), kGas);
+  const Cons hi = to_cons(Prim(2.0, Vec3(1.5, 0.5, 0.2), 3.0), kGas);
+  const Cons d = jst_dissipation(kPaper, 2.0, 0.5, lo, lo, hi, hi);
+  for (int v = 0; v < 5; ++v) {
+    EXPECT_GT(d[v], 0.0) << "component " << v;
+    EXPECT_DOUBLE_EQ(d[v], 2.0 * 0.25 * (hi[v] - lo[v]));
+  }
+}
+
+TEST(Jst, FourthDifferenceSwitchesOffWhereTheShockTermTakesOver) {
+  // w_{i+1} = w_i, so only the 4th-difference term can act.
+  std::mt19937 rng(37);
+  const Cons wm1 = random_cons(rng);
+  const Cons w0 = random_cons(rng);
+  const Cons wp2 = random_cons(rng);
+  const double nu_switch = kPaper.kappa4 / kPaper.kappa2;  // kappa2 nu = kappa4
+  EXPECT_EQ(jst_dissipation(kPaper, 1.0, nu_switch, wm1, w0, w0, wp2), Cons());
+  EXPECT_EQ(jst_dissipation(kPaper, 1.0, 2.0 * nu_switch, wm1, w0, w0, wp2), Cons());
+  EXPECT_EQ(jst_dissipation(kPaper, 1.0, 1.0, wm1, w0, w0, wp2), Cons());
+  const Cons below = jst_dissipation(kPaper, 1.0, 0.5 * nu_switch, wm1, w0, w0, wp2);
+  const Cons third = wp2 - 3 * w0 + 3 * w0 - wm1;
+  const Cons expected = -(kPaper.kappa4 - kPaper.kappa2 * 0.5 * nu_switch) * third;
+  EXPECT_GT(below.q.norm(), 0.0);
+  EXPECT_LT((below - expected).q.norm(), 1e-14 * expected.q.norm());
+  // Continuous through the switch.
+  const Cons just_below = jst_dissipation(kPaper, 1.0, nu_switch * (1 - 1e-9), wm1, w0, w0, wp2);
+  EXPECT_LT(just_below.q.norm(), 1e-9 * third.q.norm());
+}
+
+TEST(Jst, PressureSensorIsZeroForLinearPressureAndBounded) {
+  EXPECT_EQ(jst_pressure_sensor(1.0, 1.5, 2.0), 0.0);
+  EXPECT_EQ(jst_pressure_sensor(3.0, 3.0, 3.0), 0.0);
+  EXPECT_DOUBLE_EQ(jst_pressure_sensor(1.0, 2.0, 1.0), 2.0 / 6.0);
+  EXPECT_GT(jst_pressure_sensor(1.0, 1e-9, 1.0), 1.0 - 1e-8);  // tends to 1 as p_i -> 0
+  std::mt19937 rng(38);
+  std::uniform_real_distribution<double> log_p(-6.0, 6.0);
+  for (int trial = 0; trial < 10000; ++trial) {
+    const double a = std::exp(log_p(rng));
+    const double b = std::exp(log_p(rng));
+    const double c = std::exp(log_p(rng));
+    const double nu = jst_pressure_sensor(a, b, c);
+    EXPECT_GE(nu, 0.0);
+    EXPECT_LE(nu, 1.0);
+    EXPECT_EQ(nu, jst_pressure_sensor(c, b, a));                             // symmetric
+    EXPECT_NEAR(nu, jst_pressure_sensor(7.0 * a, 7.0 * b, 7.0 * c), 1e-14);  // scale-free
+  }
+  // A small smooth variation gives a small sensor, O(h^2).
+  const auto p = [](double x) { return 1.0 + 0.2 * std::sin(x); };
+  const double h = 0.01;
+  EXPECT_LT(jst_pressure_sensor(p(1.0 - h), p(1.0), p(1.0 + h)), 0.1 * h * h);
+}
+
+TEST(Jst, FaceSensorIsTheLargerCellSensor) {
+  EXPECT_EQ(jst_face_sensor(0.1, 0.3), 0.3);
+  EXPECT_EQ(jst_face_sensor(0.3, 0.1), 0.3);
+  EXPECT_EQ(jst_face_sensor(0.0, 0.0), 0.0);
+}
+
+TEST(Jst, MartinelliScalingOfEqualRadiiIsThreeTimesTheRadius) {
+  for (double lambda : {0.1, 1.0, 7.5}) {
+    EXPECT_DOUBLE_EQ(martinelli_scaled_radius(lambda, lambda, lambda, kMartinelliZeta),
+                     3.0 * lambda);
+  }
+  EXPECT_DOUBLE_EQ(kMartinelliZeta, 2.0 / 3.0);
+  // zeta = 0 is isotropic scaling; zeta = 1 the sum of the three radii.
+  EXPECT_DOUBLE_EQ(martinelli_scaled_radius(2.0, 5.0, 0.1, 0.0), 6.0);
+  EXPECT_DOUBLE_EQ(martinelli_scaled_radius(2.0, 5.0, 0.1, 1.0), 7.1);
+}
+
+TEST(Jst, MartinelliScalingMatchesTheRatioForm) {
+  std::mt19937 rng(39);
+  std::uniform_real_distribution<double> log_l(-4.0, 4.0);
+  for (int trial = 0; trial < 1000; ++trial) {
+    const double li = std::exp(log_l(rng));
+    const double lj = std::exp(log_l(rng));
+    const double lk = std::exp(log_l(rng));
+    const double z = kMartinelliZeta;
+    const double expected = li * (1.0 + std::pow(lj / li, z) + std::pow(lk / li, z));
+    EXPECT_NEAR(martinelli_scaled_radius(li, lj, lk, z), expected, 1e-13 * expected);
+  }
+}
+
+TEST(Jst, MartinelliScalingIsMonotoneAndFiniteOnDegenerateCells) {
+  std::mt19937 rng(40);
+  std::uniform_real_distribution<double> l(0.0, 10.0);
+  const double z = kMartinelliZeta;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const double li = l(rng);
+    const double lj = l(rng);
+    const double lk = l(rng);
+    const double phi = martinelli_scaled_radius(li, lj, lk, z);
+    const double up = 1.0 + 1e-3;
+    EXPECT_GT(martinelli_scaled_radius(li * up + 1e-6, lj, lk, z), phi);
+    EXPECT_GT(martinelli_scaled_radius(li, lj * up + 1e-6, lk, z), phi);
+    EXPECT_GT(martinelli_scaled_radius(li, lj, lk * up + 1e-6, z), phi);
+    EXPECT_GE(phi, li);
+  }
+  // A zero radius in the face direction (a collapsed cell) gives 0, not 0 / 0.
+  EXPECT_EQ(martinelli_scaled_radius(0.0, 1.0, 2.0, z), 0.0);
+  EXPECT_EQ(martinelli_scaled_radius(0.0, 0.0, 0.0, z), 0.0);
+}
+
+}  // namespace
+}  // namespace rollsim::flux
