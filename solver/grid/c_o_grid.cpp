@@ -14,9 +14,9 @@ namespace rollsim::grid {
 namespace {
 
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
-// Decay length of the body correction (thickness, redistribution along the body) away from the
-// body: a few sting radii, long compared with the corrections (below 0.03) so levels stay
-// ordered.
+// Decay length, away from the body, of the correction from the reference body to the real one
+// (plate thickness, the sting above the junction): a few sting radii, long compared with the
+// correction (below 0.02), so the levels stay ordered.
 constexpr double kBodyCorrectionDecay = 0.25;
 // Clustering exponent of the body nodes towards the wing-sting junction (see station_angles).
 constexpr double kJunctionClustering = 1.5;
@@ -31,8 +31,8 @@ double reference_half_span(double x) { return x <= 1.0 ? wing_half_span(x) : kWi
 // Radius of the reference body's circle: the span of the real wing-sting junction, where the
 // sting circle (radius r) reaches the flat section's thickness h0 (near the root the thickness
 // does not vary with y). Zero until the sting emerges from the wing at x = 0.634; equal to the
-// sting radius behind the trailing edge. The real body lies vertically above the reference
-// body, so thickness and the sting above the junction are a small vertical correction.
+// sting radius behind the trailing edge. The real body differs from the reference body only by
+// the plate thickness and the sting above the junction, a small correction.
 double reference_radius(double x) {
   const double r = sting_radius(x);
   const double h0 = wing_half_thickness(x, 0.0);
