@@ -136,6 +136,18 @@ TEST(Roe, ConsistentWithThePhysicalFluxOnSkewedMovingFaces) {
   }
 }
 
+// Across a stationary contact or shear layer (same pressure, no normal velocity) the exact flux
+// is the pressure force p S alone: no mass, no energy.
+void expect_pressure_only_flux(const Prim& l, const Prim& r, const Vec3& S, int trial) {
+  const Cons f = roe_flux(l, r, S, 0.0, kGas, RoeCoeffs{});
+  const double p = l.p();
+  const double tol = 1e-14 * (p + 1.0) * S.norm();
+  const double kinetic = l.velocity().squaredNorm() + r.velocity().squaredNorm();
+  EXPECT_NEAR(f.rho(), 0.0, tol) << "trial " << trial;
+  EXPECT_LT((f.momentum() - p * S).norm(), tol) << "trial " << trial;
+  EXPECT_NEAR(f.rho_E(), 0.0, tol * (1.0 + kinetic)) << "trial " << trial;
+}
+
 TEST(Roe, StationaryContactOnSkewedFacesIsExact) {
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> positive(0.1, 10.0);
@@ -149,11 +161,7 @@ TEST(Roe, StationaryContactOnSkewedFacesIsExact) {
     const Vec3 ut = speed(rng) * tangent_to(n, rng);
     const Prim l(positive(rng), ut, p);
     const Prim r(positive(rng), ut, p);
-    const Cons f = roe_flux(l, r, S, 0.0, kGas, RoeCoeffs{});
-    const double tol = 1e-14 * (p + 1.0) * S.norm();
-    EXPECT_NEAR(f.rho(), 0.0, tol) << "trial " << trial;
-    EXPECT_LT((f.momentum() - p * S).norm(), tol) << "trial " << trial;
-    EXPECT_NEAR(f.rho_E(), 0.0, tol * (1.0 + ut.squaredNorm())) << "trial " << trial;
+    expect_pressure_only_flux(l, r, S, trial);
   }
 }
 
@@ -170,12 +178,7 @@ TEST(Roe, ShearLayerOnSkewedFacesIsExact) {
     const Vec3 ur = speed(rng) * tangent_to(n, rng);
     const Prim l(positive(rng), ul, p);
     const Prim r(positive(rng), ur, p);
-    const Cons f = roe_flux(l, r, S, 0.0, kGas, RoeCoeffs{});
-    const double tol = 1e-14 * (p + 1.0) * S.norm();
-    EXPECT_NEAR(f.rho(), 0.0, tol) << "trial " << trial;
-    EXPECT_LT((f.momentum() - p * S).norm(), tol) << "trial " << trial;
-    EXPECT_NEAR(f.rho_E(), 0.0, tol * (1.0 + ul.squaredNorm() + ur.squaredNorm()))
-        << "trial " << trial;
+    expect_pressure_only_flux(l, r, S, trial);
   }
 }
 
