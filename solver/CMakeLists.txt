@@ -1,6 +1,14 @@
 # SPDX-License-Identifier: MIT
 # rollsim_numerics: the numerics (no JSON, no HDF5). rollsim_io: files. rollsim: the command line.
 add_library(rollsim_numerics
+  bc/boundaries.cpp
+  case/case.cpp
+  flow/flow_level.cpp
+  flow/forces.cpp
+  flow/residual.cpp
+  flow/steady.cpp
+  grid/block.cpp
+  grid/coarsening.cpp
   grid/body.cpp
   grid/c_o_grid.cpp
   grid/deformation.cpp
@@ -8,6 +16,9 @@ add_library(rollsim_numerics
   grid/metrics.cpp
   grid/quality.cpp
   grid/stretching.cpp
+  time/multigrid.cpp
+  time/residual_smoothing.cpp
+  time/rk5.cpp
 )
 target_include_directories(rollsim_numerics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rollsim_numerics
@@ -15,6 +26,7 @@ target_link_libraries(rollsim_numerics
   PRIVATE rollsim_warnings)
 
 add_library(rollsim_io
+  case/case_json.cpp
   io/atomic_file.cpp
   io/grid_hdf5.cpp
   io/hdf5_file.cpp

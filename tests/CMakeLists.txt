@@ -5,10 +5,12 @@ add_executable(rollsim_solver_tests
   solver/body_test.cpp
   solver/c_o_grid_test.cpp
   solver/deformation_test.cpp
+  solver/flow_test.cpp
   solver/grid_io_test.cpp
   solver/jst_test.cpp
   solver/metrics_test.cpp
   solver/muscl_test.cpp
+  solver/residual_smoothing_test.cpp
   solver/roe_test.cpp
   solver/state_test.cpp
   solver/stretching_test.cpp
@@ -17,6 +19,16 @@ target_link_libraries(rollsim_solver_tests PRIVATE rollsim_io GTest::gtest_main 
 gtest_discover_tests(rollsim_solver_tests
   EXTRA_ARGS --gtest_shuffle
   PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2"
+  DISCOVERY_TIMEOUT 60)
+
+add_executable(rollsim_case_tests solver/case_test.cpp)
+target_link_libraries(rollsim_case_tests PRIVATE rollsim_io GTest::gtest_main rollsim_warnings)
+# The schema test reads schema/case.schema.json from the source tree.
+target_compile_definitions(rollsim_case_tests PRIVATE ROLLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The prefix lets `ctest -R case` select them all.
+gtest_discover_tests(rollsim_case_tests
+  TEST_PREFIX "case."
+  EXTRA_ARGS --gtest_shuffle
   DISCOVERY_TIMEOUT 60)
 
 # The command line and the file formats, checked with tools that are not rollsim.

@@ -1,0 +1,135 @@
+// SPDX-License-Identifier: MIT
+#include "bc/boundaries.hpp"
+
+#include <cmath>
+
+namespace rollsim::bc {
+namespace {
+
+constexpr int kGhost = Field<Prim>::kGhost;
+
+void set_ghost(Field<Cons>& U, Field<Prim>& W, int i, int j, int k, const Prim& w, const Gas& gas) {
+  W(i, j, k) = w;
+  U(i, j, k) = to_cons(w, gas);
+}
+
+void copy_ghost(Field<Cons>& U, Field<Prim>& W, int i, int j, int k, int is, int js, int ks) {
+  W(i, j, k) = W(is, js, ks);
+  U(i, j, k) = U(is, js, ks);
+}
+
+}  // namespace
+
+Prim far_field_state(const Prim& w_in,
+                     const Prim& free_stream,
+                     const Vec3& area,
+                     double grid_normal_speed,
+                     const Gas& gas) {
+  const double A = area.norm();
+  if (A == 0.0) return free_stream;
+  const Vec3 n = area / A;
+  const double vg = grid_normal_speed / A;
+  const double g1 = gas.gamma - 1.0;
+  const double c_in = sound_speed(w_in, gas);
+  const double c_inf = sound_speed(free_stream, gas);
+  const double vn_in = w_in.velocity().dot(n) - vg;
+  const double vn_inf = free_stream.velocity().dot(n) - vg;
+  if (vn_inf <= -c_inf) return free_stream;  // supersonic inflow
+  if (vn_in >= c_in) return w_in;            // supersonic outflow
+  const double r_out = vn_in + 2.0 * c_in / g1;
+  const double r_in = vn_inf - 2.0 * c_inf / g1;
+  const double vn = 0.5 * (r_out + r_in);
+  const double c = 0.25 * g1 * (r_out - r_in);
+  const bool inflow = vn < 0.0;
+  const Prim& ref = inflow ? free_stream : w_in;
+  const double vn_ref = inflow ? vn_inf : vn_in;
+  const double entropy = ref.p() / std::pow(ref.rho(), gas.gamma);  // p / rho^gamma
+  const double rho = std::pow(c * c / (gas.gamma * entropy), 1.0 / g1);
+  const Vec3 vel = ref.velocity() + (vn - vn_ref) * n;
+  return Prim(rho, vel, rho * c * c / gas.gamma);
+}
+
+Prim mirrored_state(const Prim& w, const Vec3& area, double grid_normal_speed) {
+  const double A2 = area.squaredNorm();
+  if (A2 == 0.0) return w;
+  const double v_rel = w.velocity().dot(area) - grid_normal_speed;  // (u - x_t) . S
+  return Prim(w.rho(), Vec3(w.velocity() - (2.0 * v_rel / A2) * area), w.p());
+}
+
+void update_primitives_and_ghosts(const grid::Block& b,
+                                  const BlockBoundaries& bc,
+                                  const Prim& free_stream,
+                                  const Gas& gas,
+                                  Field<Cons>& U,
+                                  Field<Prim>& W) {
+  const int ni = b.ci();
+  const int nj = b.cj();
+  const int nk = b.ck();
+  const auto& m = b.metrics;
+
+#pragma omp parallel for
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < nj; ++j) {
+      for (int i = 0; i < ni; ++i) W(i, j, k) = to_prim(U(i, j, k), gas);
+    }
+  }
+
+  // i sides: the apex line and the outflow.
+#pragma omp parallel for
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < nj; ++j) {
+      for (int g = 0; g < kGhost; ++g) {
+        if (bc.i_min == Side::kApexLine) {
+          copy_ghost(U, W, -1 - g, j, k, g, (j + nj / 2) % nj, k);
+        }
+        if (bc.i_max == Side::kFarField) {
+          const Prim w = far_field_state(
+              W(ni - 1, j, k), free_stream, m.face_i(ni, j, k), b.speed_i(ni, j, k), gas);
+          set_ghost(U, W, ni + g, j, k, w, gas);
+        }
+      }
+    }
+  }
+
+  // j: the O closes on itself.
+  if (bc.j == Side::kPeriodic) {
+#pragma omp parallel for
+    for (int k = 0; k < nk; ++k) {
+      for (int g = 0; g < kGhost; ++g) {
+        for (int i = 0; i < ni; ++i) {
+          copy_ghost(U, W, i, -1 - g, k, i, nj - 1 - g, k);
+          copy_ghost(U, W, i, nj + g, k, i, g, k);
+        }
+      }
+    }
+  }
+
+  // k sides: the body with the wake cut, and the far field.
+#pragma omp parallel for
+  for (int j = 0; j < nj; ++j) {
+    for (int i = 0; i < ni; ++i) {
+      for (int g = 0; g < kGhost; ++g) {
+        if (bc.k_min == Side::kBody) {
+          if (b.topology.is_cut_face(i, j)) {
+            copy_ghost(U, W, i, j, -1 - g, i, b.topology.cut_partner_cell_j(j), g);
+          } else {
+            set_ghost(U,
+                      W,
+                      i,
+                      j,
+                      -1 - g,
+                      mirrored_state(W(i, j, g), m.face_k(i, j, 0), b.speed_k(i, j, 0)),
+                      gas);
+          }
+        }
+        if (bc.k_max == Side::kFarField) {
+          const Prim w = far_field_state(
+              W(i, j, nk - 1), free_stream, m.face_k(i, j, nk), b.speed_k(i, j, nk), gas);
+          set_ghost(U, W, i, j, nk + g, w, gas);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace rollsim::bc

@@ -1,0 +1,246 @@
+// SPDX-License-Identifier: MIT
+// validate(CaseSpec): every range of a case, each error naming the field's case path.
+#include "case/case.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <initializer_list>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "core/state.hpp"
+#include "flux/jst.hpp"
+#include "flux/muscl.hpp"
+#include "flux/roe.hpp"
+#include "grid/grid_spec.hpp"
+
+namespace rollsim {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+[[noreturn]] void fail(const std::string& path, const std::string& problem) {
+  throw std::invalid_argument(path + ": " + problem);
+}
+
+// The shortest text that reads back as the same double: "-1", "0.1", "1e-12".
+std::string show(double value) {
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof text, value);
+  return std::string(text, result.ptr);
+}
+
+// An interval of allowed values; an infinite end is no bound.
+struct Range {
+  double lo;
+  double hi;
+  bool lo_open;
+  bool hi_open;
+};
+
+constexpr Range at_least(double lo) { return {lo, kInf, false, true}; }
+constexpr Range above(double lo) { return {lo, kInf, true, true}; }
+constexpr Range closed_interval(double lo, double hi) { return {lo, hi, false, false}; }
+constexpr Range open_interval(double lo, double hi) { return {lo, hi, true, true}; }
+constexpr Range left_open_interval(double lo, double hi) { return {lo, hi, true, false}; }
+
+// NaN is caught before any ordered comparison: that would raise FE_INVALID under FP traps.
+// Infinity is refused too: JSON cannot carry it, so a case holding it would not round-trip.
+void check_finite(const std::string& path, double value) {
+  if (std::isnan(value)) fail(path, "is not a number");
+  if (std::isinf(value)) fail(path, show(value) + " is not finite");
+}
+
+void check(const std::string& path, double value, Range r) {
+  check_finite(path, value);
+  const bool low = r.lo_open ? value <= r.lo : value < r.lo;
+  const bool high = r.hi_open ? value >= r.hi : value > r.hi;
+  if (!low && !high) return;
+  if (r.hi == kInf)
+    fail(path, show(value) + (r.lo_open ? " is not above " : " is below ") + show(r.lo));
+  fail(path,
+       show(value) + " is not in " + (r.lo_open ? "(" : "[") + show(r.lo) + ", " + show(r.hi) +
+           (r.hi_open ? ")" : "]"));
+}
+
+void check_at_least(const std::string& path, int value, int lo) {
+  if (value < lo) fail(path, std::to_string(value) + " is below " + std::to_string(lo));
+}
+
+void check_in(const std::string& path, int value, int lo, int hi) {
+  if (value < lo || value > hi) {
+    fail(path,
+         std::to_string(value) + " is not in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+             "]");
+  }
+}
+
+// Runs a component's own validate() and relabels the path in its message with the case's, so
+// that the rule stays in one place and the message names what the user wrote.
+template <class Check>
+void relabel(Check check,
+             std::initializer_list<std::pair<std::string_view, std::string_view>> paths) {
+  try {
+    check();
+  } catch (const std::invalid_argument& e) {
+    const std::string_view what = e.what();
+    for (const auto& [from, to] : paths) {
+      if (what.starts_with(from)) {
+        throw std::invalid_argument(std::string(to) + std::string(what.substr(from.size())));
+      }
+    }
+    throw;
+  }
+}
+
+void validate_grid(const GridSettings& g) {
+  grid::GridSpec spec = grid::grid_preset(g.preset);  // its message names grid.preset
+  check_finite("grid.farfield_upstream", g.farfield_upstream);
+  check_finite("grid.wake_length", g.wake_length);
+  spec.farfield_upstream = g.farfield_upstream;
+  spec.wake_length = g.wake_length;
+  // With the preset's dims this can only fail on the two lengths, which it names by their case
+  // paths; so a failure after set_dims below is the dims'.
+  grid::validate(spec);
+  if (!g.dims) return;
+  const auto [ni, nj, nk] = *g.dims;
+  grid::set_dims(spec, ni, nj, nk);
+  relabel([&] { grid::validate(spec); },
+          {{"grid.ni_wing: ", "grid.dims[0]: ni_wing "},
+           {"grid.ni: ", "grid.dims[0]: "},
+           {"grid.nj: ", "grid.dims[1]: "},
+           {"grid.nk: ", "grid.dims[2]: "}});
+}
+
+void validate_flow(const FlowSettings& f) {
+  check("flow.mach", f.mach, open_interval(0.0, 1.0));
+  check("flow.alpha_deg", f.alpha_deg, closed_interval(-45.0, 45.0));
+  relabel([&] { validate(Gas{f.gamma}); }, {{"gas.gamma", "flow.gamma"}});
+}
+
+void validate_numerics(const NumericsSettings& n) {
+  const Dissipation& d = n.dissipation;
+  check_finite("numerics.dissipation.vis2", d.vis2);
+  check_finite("numerics.dissipation.vis4", d.vis4);
+  flux::from_vis(d.vis2, d.vis4);  // the scheme's own rule; its message names the case path
+
+  const UpwindSettings& u = n.upwind;
+  check_finite("numerics.upwind.entropy_fix", u.entropy_fix);
+  check_finite("numerics.upwind.muscl_kappa", u.muscl_kappa);
+  check_finite("numerics.upwind.limiter_epsilon", u.limiter_epsilon);
+  relabel([&] { flux::validate(flux::RoeCoeffs{u.entropy_fix}); },
+          {{"numerics.roe.entropy_fix", "numerics.upwind.entropy_fix"}});
+  relabel(
+      [&] {
+        flux::validate(flux::MusclCoeffs{u.limiter_epsilon, u.muscl_kappa});
+      },
+      {{"numerics.muscl.kappa", "numerics.upwind.muscl_kappa"},
+       {"numerics.muscl.epsilon", "numerics.upwind.limiter_epsilon"}});
+
+  check("numerics.cfl", n.cfl, left_open_interval(0.0, 20.0));
+  check_finite("numerics.smoothing", n.smoothing);
+  if (n.smoothing != -1.0 && !(n.smoothing >= 0.0 && n.smoothing <= 10.0)) {
+    fail("numerics.smoothing", show(n.smoothing) + " is neither -1 (auto) nor in [0, 10]");
+  }
+
+  const MultigridSettings& m = n.multigrid;
+  check_in("numerics.multigrid.levels", m.levels, 1, 6);
+  check_at_least("numerics.multigrid.pre_sweeps", m.pre_sweeps, 1);
+  check_at_least("numerics.multigrid.post_sweeps", m.post_sweeps, 0);
+  check("numerics.multigrid.coarse_vis2", m.coarse_vis2, at_least(0.0));
+}
+
+void validate_steady(const SteadySettings& s) {
+  check("steady.phi_deg", s.phi_deg, closed_interval(-90.0, 90.0));
+  check("steady.delta_deg", s.delta_deg, closed_interval(-10.0, 10.0));
+  check_at_least("steady.max_cycles", s.max_cycles, 1);
+  check("steady.residual_drop", s.residual_drop, left_open_interval(0.0, 16.0));
+}
+
+void validate_time(const TimeSettings& t) {
+  check("time.dtau", t.dtau, above(0.0));
+  check("time.tau_end", t.tau_end, at_least(0.0));
+  check_at_least("time.inner_max_cycles", t.inner_max_cycles, 1);
+  check("time.inner_residual_drop", t.inner_residual_drop, above(0.0));
+  check("time.inner_cl_change", t.inner_cl_change, at_least(0.0));
+}
+
+void validate_motion(const MotionSettings& m) {
+  check("motion.phi0_deg", m.phi0_deg, closed_interval(-90.0, 90.0));
+  check_finite("motion.dphi0_dtau", m.dphi0_dtau);
+  check("motion.inertia", m.inertia, above(0.0));
+  check("motion.rho_inf", m.rho_inf, above(0.0));
+  check("motion.s_ref", m.s_ref, above(0.0));
+  check("motion.l_ref", m.l_ref, above(0.0));
+  check("motion.amplitude_deg", m.amplitude_deg, closed_interval(-90.0, 90.0));
+  check("motion.reduced_frequency", m.reduced_frequency, at_least(0.0));
+}
+
+// Segments tile [0, tau_end of the last] without gaps or overlaps, in order.
+void validate_segments(const std::vector<ScheduleSegment>& segments) {
+  if (segments.empty()) fail("schedule.segments", "a custom schedule needs at least one segment");
+  for (std::size_t n = 0; n < segments.size(); ++n) {
+    const ScheduleSegment& s = segments[n];
+    const std::string path = "schedule.segments[" + std::to_string(n) + "].";
+    check_finite(path + "tau_start", s.tau_start);
+    check_finite(path + "tau_end", s.tau_end);
+    if (n == 0 && s.tau_start != 0.0) {
+      fail(path + "tau_start", show(s.tau_start) + " is not 0: the first segment starts at 0");
+    }
+    if (n > 0 && s.tau_start != segments[n - 1].tau_end) {
+      fail(path + "tau_start",
+           show(s.tau_start) + " is not the previous segment's tau_end " +
+               show(segments[n - 1].tau_end) + ": segments are contiguous");
+    }
+    if (!(s.tau_end > s.tau_start)) {
+      fail(path + "tau_end", show(s.tau_end) + " is not above tau_start " + show(s.tau_start));
+    }
+    check(path + "delta_start_deg", s.delta_start_deg, closed_interval(-10.0, 10.0));
+    check(path + "delta_end_deg", s.delta_end_deg, closed_interval(-10.0, 10.0));
+    check(path + "amplitude_deg", s.amplitude_deg, closed_interval(-10.0, 10.0));
+  }
+}
+
+void validate_schedule(const ScheduleSettings& s) {
+  if (s.preset != "paper" && s.preset != "none" && s.preset != "custom") {
+    fail("schedule.preset", "'" + s.preset + "' is not one of paper, none, custom");
+  }
+  check("schedule.bump_amplitude", s.bump_amplitude, closed_interval(0.0, 10.0));
+  if (s.preset == "custom") {
+    validate_segments(s.segments);
+  } else if (!s.segments.empty()) {
+    fail("schedule.segments", "must be empty unless preset is custom (it is " + s.preset + ")");
+  }
+}
+
+void validate_output(const OutputSettings& o) {
+  check_at_least("output.checkpoint_every", o.checkpoint_every, 1);
+  check_at_least("output.progress_every", o.progress_every, 1);
+  for (std::size_t n = 0; n < o.snapshot_tau.size(); ++n) {
+    const std::string path = "output.snapshot_tau[" + std::to_string(n) + "]";
+    check(path, o.snapshot_tau[n], at_least(0.0));
+    if (n > 0 && !(o.snapshot_tau[n] > o.snapshot_tau[n - 1])) {
+      fail(path,
+           show(o.snapshot_tau[n]) + " is not above the one before, " +
+               show(o.snapshot_tau[n - 1]) + ": snapshot times ascend");
+    }
+  }
+}
+
+}  // namespace
+
+void validate(const CaseSpec& spec) {
+  validate_grid(spec.grid);
+  validate_flow(spec.flow);
+  validate_numerics(spec.numerics);
+  validate_steady(spec.steady);
+  validate_time(spec.time);
+  validate_motion(spec.motion);
+  validate_schedule(spec.schedule);
+  validate_output(spec.output);
+}
+
+}  // namespace rollsim

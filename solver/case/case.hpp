@@ -1,0 +1,159 @@
+// SPDX-License-Identifier: MIT
+// A case: everything that defines one simulation, as plain aggregates whose default member
+// initialisers are the defaults of testcase.md. The JSON keys are the member names, grouped as
+// the structs nest (grid.preset, numerics.dissipation.vis4, ...); case/case_json.cpp is the only
+// place that reads or writes them, and validate() below the only place that checks ranges.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rollsim {
+
+struct GridSettings {                      // case key: grid
+  std::string preset = "paper";            // paper | medium | coarse | tiny (grid/grid_spec.hpp)
+  std::optional<std::array<int, 3>> dims;  // points (ni, nj, nk) overriding the preset's
+  double farfield_upstream = 8.0;          // far field distance upstream of the apex [c_r]
+  double wake_length = 8.0;                // outflow distance behind the trailing edge [c_r]
+
+  bool operator==(const GridSettings&) const = default;
+};
+
+struct FlowSettings {       // case key: flow
+  double mach = 0.5;        // free-stream Mach number, subsonic: in (0, 1)
+  double alpha_deg = 17.0;  // angle of attack of the roll axis [deg], in [-45, 45]
+  double gamma = 1.4;       // ratio of specific heats
+
+  bool operator==(const FlowSettings&) const = default;
+};
+
+enum class SchemeKind { kJst, kRoeMuscl };  // case values "jst", "roe-muscl"
+
+struct Dissipation {  // case key: numerics.dissipation (testcase.md 5)
+  double vis2 = 0.5;  // 2nd-difference (shock) coefficient; kappa2 = vis2
+  double vis4 = 2.0;  // 4th-difference background coefficient; kappa4 = vis4 / 64
+
+  bool operator==(const Dissipation&) const = default;
+};
+
+struct UpwindSettings {            // case key: numerics.upwind (roe-muscl only)
+  double entropy_fix = 0.1;        // Harten's delta as a fraction of |u_n| + c
+  double muscl_kappa = 1.0 / 3.0;  // kappa-scheme parameter, in [-1, 1]
+  double limiter_epsilon = 1e-12;  // van Albada's constant, >= 0
+
+  bool operator==(const UpwindSettings&) const = default;
+};
+
+enum class CycleKind { kV, kW };  // case values "V", "W"
+
+struct MultigridSettings {  // case key: numerics.multigrid
+  int levels = 3;           // grid levels including the finest; 1 is single grid
+  CycleKind cycle = CycleKind::kW;
+  int pre_sweeps = 1;   // RK5 steps on a coarse level before going coarser
+  int post_sweeps = 0;  // RK5 steps on a coarse level after its correction
+  // 2nd-difference coefficient of the scalar dissipation on coarse levels (jst family)
+  double coarse_vis2 = 0.05;
+
+  bool operator==(const MultigridSettings&) const = default;
+};
+
+struct NumericsSettings {  // case key: numerics
+  SchemeKind scheme = SchemeKind::kJst;
+  Dissipation dissipation;
+  UpwindSettings upwind;
+  double cfl = 4.0;  // pseudo-time CFL number of the smoothed RK5 scheme, in (0, 20]
+  // Implicit residual smoothing coefficient in [0, 10]; 0 switches it off. -1: derived from the
+  // CFL number (eps = ((cfl / 2.3)^2 - 1) / 4, the stability bound of the smoothed scheme).
+  double smoothing = 0.5;
+  MultigridSettings multigrid;
+
+  bool operator==(const NumericsSettings&) const = default;
+};
+
+struct SteadySettings {        // case key: steady (one steady solution)
+  double phi_deg = 0.0;        // roll angle [deg], in [-90, 90]
+  double delta_deg = 0.0;      // asymmetric elevon deflection [deg], in [-10, 10]
+  int max_cycles = 1000;       // multigrid cycles at most
+  double residual_drop = 6.0;  // stop after this many orders of density residual drop
+  std::string restart;         // HDF5 solution to start from ("" : the free stream)
+
+  bool operator==(const SteadySettings&) const = default;
+};
+
+struct TimeSettings {                // case key: time (dual time stepping)
+  double dtau = 0.5;                 // physical time step in convective units (tau = t u / c_r)
+  double tau_end = 400.0;            // end of the run
+  int inner_max_cycles = 30;         // pseudo-time cycles per physical step at most
+  double inner_residual_drop = 2.0;  // orders of inner residual drop that end a step
+  double inner_cl_change = 1e-5;     // ... or this change of C_l between cycles, whichever first
+
+  bool operator==(const TimeSettings&) const = default;
+};
+
+enum class CouplingKind { kTransferMatrix, kTrapezoidal, kBdf2, kPrescribed, kFixed };
+
+struct MotionSettings {                                // case key: motion (testcase.md 2 and 3)
+  CouplingKind coupling = CouplingKind::kTrapezoidal;  // "transfer-matrix" | "trapezoidal" |
+                                                       // "bdf2" | "prescribed" | "fixed"
+  double phi0_deg = 0.0;                               // initial roll angle [deg]
+  double dphi0_dtau = 0.0;                             // initial roll rate [rad per unit tau]
+  double inertia = 0.37340;                            // I_phi [kg m^2]
+  double rho_inf = 1.21;                               // [kg / m^3]
+  double s_ref = 0.46;                                 // [m^2]
+  double l_ref = 1.0;                                  // [m]
+  double amplitude_deg = 0.0;      // prescribed: phi = phi0 + A sin(k tau) [deg]
+  double reduced_frequency = 0.0;  // prescribed: k [rad per unit tau]
+
+  bool operator==(const MotionSettings&) const = default;
+};
+
+enum class SegmentKind { kHold, kRamp, kBump };  // case values "hold", "ramp", "bump"
+
+struct ScheduleSegment {  // one element of schedule.segments (testcase.md 4)
+  SegmentKind kind = SegmentKind::kHold;
+  double tau_start = 0.0;
+  double tau_end = 0.0;
+  double delta_start_deg = 0.0;  // ramp: from; hold: the value held
+  double delta_end_deg = 0.0;    // ramp: to
+  double amplitude_deg = 0.0;    // bump: -A (1 - cos(2 pi s)) / 2 on top of delta_start_deg
+
+  bool operator==(const ScheduleSegment&) const = default;
+};
+
+struct ScheduleSettings {        // case key: schedule
+  std::string preset = "paper";  // "paper" | "none" (delta = 0) | "custom" (segments below)
+  double bump_amplitude = 3.0;   // paper preset: the bump's A [deg]
+  std::vector<ScheduleSegment> segments;  // custom only
+
+  bool operator==(const ScheduleSettings&) const = default;
+};
+
+struct OutputSettings {              // case key: output
+  int checkpoint_every = 50;         // physical steps between checkpoints
+  int progress_every = 1;            // physical steps (or cycles) between progress lines
+  std::vector<double> snapshot_tau;  // surface C_p snapshots at these tau
+
+  bool operator==(const OutputSettings&) const = default;
+};
+
+struct CaseSpec {
+  std::string name = "case";  // free text, shown with the results
+  GridSettings grid;
+  FlowSettings flow;
+  NumericsSettings numerics;
+  SteadySettings steady;
+  TimeSettings time;
+  MotionSettings motion;
+  ScheduleSettings schedule;
+  OutputSettings output;
+
+  bool operator==(const CaseSpec&) const = default;
+};
+
+// Throws std::invalid_argument whose message starts with the JSON path of the offending field
+// ("numerics.dissipation.vis4: -1 is below 0").
+void validate(const CaseSpec& spec);
+
+}  // namespace rollsim

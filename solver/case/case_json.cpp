@@ -1,0 +1,368 @@
+// SPDX-License-Identifier: MIT
+// The case's JSON keys, the only place they live: one field list per struct, walked by both the
+// reader and the writer, so a key cannot be read without being written or refused.
+#include "case/case_json.hpp"
+
+#include <algorithm>
+#include <array>
+#include <concepts>
+#include <cstdint>
+#include <optional>
+#include <ranges>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace rollsim {
+namespace {
+
+using nlohmann::json;
+
+// The field lists take the struct const (writing) or not (reading).
+template <class T, class U>
+concept ConstOr = std::same_as<std::remove_const_t<T>, U>;
+
+void fields(ConstOr<GridSettings> auto& s, auto&& field) {
+  field("preset", s.preset);
+  field("dims", s.dims);
+  field("farfield_upstream", s.farfield_upstream);
+  field("wake_length", s.wake_length);
+}
+
+void fields(ConstOr<FlowSettings> auto& s, auto&& field) {
+  field("mach", s.mach);
+  field("alpha_deg", s.alpha_deg);
+  field("gamma", s.gamma);
+}
+
+void fields(ConstOr<Dissipation> auto& s, auto&& field) {
+  field("vis2", s.vis2);
+  field("vis4", s.vis4);
+}
+
+void fields(ConstOr<UpwindSettings> auto& s, auto&& field) {
+  field("entropy_fix", s.entropy_fix);
+  field("muscl_kappa", s.muscl_kappa);
+  field("limiter_epsilon", s.limiter_epsilon);
+}
+
+void fields(ConstOr<MultigridSettings> auto& s, auto&& field) {
+  field("levels", s.levels);
+  field("cycle", s.cycle);
+  field("pre_sweeps", s.pre_sweeps);
+  field("post_sweeps", s.post_sweeps);
+  field("coarse_vis2", s.coarse_vis2);
+}
+
+void fields(ConstOr<NumericsSettings> auto& s, auto&& field) {
+  field("scheme", s.scheme);
+  field("dissipation", s.dissipation);
+  field("upwind", s.upwind);
+  field("cfl", s.cfl);
+  field("smoothing", s.smoothing);
+  field("multigrid", s.multigrid);
+}
+
+void fields(ConstOr<SteadySettings> auto& s, auto&& field) {
+  field("phi_deg", s.phi_deg);
+  field("delta_deg", s.delta_deg);
+  field("max_cycles", s.max_cycles);
+  field("residual_drop", s.residual_drop);
+  field("restart", s.restart);
+}
+
+void fields(ConstOr<TimeSettings> auto& s, auto&& field) {
+  field("dtau", s.dtau);
+  field("tau_end", s.tau_end);
+  field("inner_max_cycles", s.inner_max_cycles);
+  field("inner_residual_drop", s.inner_residual_drop);
+  field("inner_cl_change", s.inner_cl_change);
+}
+
+void fields(ConstOr<MotionSettings> auto& s, auto&& field) {
+  field("coupling", s.coupling);
+  field("phi0_deg", s.phi0_deg);
+  field("dphi0_dtau", s.dphi0_dtau);
+  field("inertia", s.inertia);
+  field("rho_inf", s.rho_inf);
+  field("s_ref", s.s_ref);
+  field("l_ref", s.l_ref);
+  field("amplitude_deg", s.amplitude_deg);
+  field("reduced_frequency", s.reduced_frequency);
+}
+
+void fields(ConstOr<ScheduleSegment> auto& s, auto&& field) {
+  field("type", s.kind);
+  field("tau_start", s.tau_start);
+  field("tau_end", s.tau_end);
+  field("delta_start_deg", s.delta_start_deg);
+  field("delta_end_deg", s.delta_end_deg);
+  field("amplitude_deg", s.amplitude_deg);
+}
+
+void fields(ConstOr<ScheduleSettings> auto& s, auto&& field) {
+  field("preset", s.preset);
+  field("bump_amplitude", s.bump_amplitude);
+  field("segments", s.segments);
+}
+
+void fields(ConstOr<OutputSettings> auto& s, auto&& field) {
+  field("checkpoint_every", s.checkpoint_every);
+  field("progress_every", s.progress_every);
+  field("snapshot_tau", s.snapshot_tau);
+}
+
+void fields(ConstOr<CaseSpec> auto& s, auto&& field) {
+  field("name", s.name);
+  field("grid", s.grid);
+  field("flow", s.flow);
+  field("numerics", s.numerics);
+  field("steady", s.steady);
+  field("time", s.time);
+  field("motion", s.motion);
+  field("schedule", s.schedule);
+  field("output", s.output);
+}
+
+// A struct with a field list: read and written as a JSON object.
+template <class T>
+concept Record = requires(T& record) {
+  fields(record, [](const char*, const auto&) {});
+};
+
+template <class E>
+struct EnumName {
+  E value;
+  const char* name;
+};
+
+constexpr EnumName<SchemeKind> kSchemeNames[] = {{SchemeKind::kJst, "jst"},
+                                                 {SchemeKind::kRoeMuscl, "roe-muscl"}};
+constexpr EnumName<CycleKind> kCycleNames[] = {{CycleKind::kV, "V"}, {CycleKind::kW, "W"}};
+constexpr EnumName<CouplingKind> kCouplingNames[] = {
+    {CouplingKind::kTransferMatrix, "transfer-matrix"},
+    {CouplingKind::kTrapezoidal, "trapezoidal"},
+    {CouplingKind::kBdf2, "bdf2"},
+    {CouplingKind::kPrescribed, "prescribed"},
+    {CouplingKind::kFixed, "fixed"}};
+constexpr EnumName<SegmentKind> kSegmentNames[] = {
+    {SegmentKind::kHold, "hold"}, {SegmentKind::kRamp, "ramp"}, {SegmentKind::kBump, "bump"}};
+
+// Chosen by the enum type: the argument only selects the overload.
+std::span<const EnumName<SchemeKind>> names_of(SchemeKind) { return kSchemeNames; }
+std::span<const EnumName<CycleKind>> names_of(CycleKind) { return kCycleNames; }
+std::span<const EnumName<CouplingKind>> names_of(CouplingKind) { return kCouplingNames; }
+std::span<const EnumName<SegmentKind>> names_of(SegmentKind) { return kSegmentNames; }
+
+template <class T>
+concept Scalar = std::is_arithmetic_v<T> || std::same_as<T, std::string>;
+
+template <class T>
+concept Enum = std::is_enum_v<T>;
+
+template <class T>
+concept Sequence = std::ranges::range<T> && !std::same_as<T, std::string>;
+
+// Writing.
+
+template <Scalar T>
+json encode(const T& value) {
+  return value;
+}
+
+template <Enum E>
+json encode(E value) {
+  for (const auto& entry : names_of(value)) {
+    if (entry.value == value) return entry.name;
+  }
+  throw std::invalid_argument("case: enum value " + std::to_string(static_cast<int>(value)) +
+                              " has no name");
+}
+
+template <Record T>
+json encode(const T& record);
+
+template <Sequence S>
+json encode(const S& sequence) {
+  json out = json::array();
+  for (const auto& element : sequence) out.push_back(encode(element));
+  return out;
+}
+
+template <class T>
+json encode(const std::optional<T>& value) {
+  return value ? encode(*value) : json(nullptr);
+}
+
+template <Record T>
+json encode(const T& record) {
+  json out = json::object();
+  fields(record, [&out](const char* key, const auto& member) { out[key] = encode(member); });
+  return out;
+}
+
+// Reading.
+
+std::string join(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& problem) {
+  throw std::invalid_argument((path.empty() ? std::string("case") : path) + ": " + problem);
+}
+
+// The offending value as the user wrote it, cut short so a misplaced object stays readable.
+std::string shown(const json& j) {
+  constexpr std::size_t kMaxChars = 60;
+  const std::string text = j.dump();
+  return text.size() <= kMaxChars ? text : text.substr(0, kMaxChars) + "...";
+}
+
+[[noreturn]] void wrong_type(const std::string& path, const char* expected, const json& got) {
+  fail(path, std::string("expected ") + expected + ", got " + shown(got));
+}
+
+void decode(const json& j, const std::string& path, double& value) {
+  if (!j.is_number()) wrong_type(path, "a number", j);
+  value = j.get<double>();
+}
+
+void decode(const json& j, const std::string& path, int& value) {
+  if (!j.is_number_integer()) wrong_type(path, "an integer", j);
+  const bool fits = j.is_number_unsigned() ? std::in_range<int>(j.get<std::uint64_t>())
+                                           : std::in_range<int>(j.get<std::int64_t>());
+  if (!fits) fail(path, shown(j) + " is out of the integer range");
+  value = j.get<int>();
+}
+
+void decode(const json& j, const std::string& path, std::string& value) {
+  if (!j.is_string()) wrong_type(path, "a string", j);
+  value = j.get<std::string>();
+}
+
+template <Enum E>
+void decode(const json& j, const std::string& path, E& value) {
+  if (!j.is_string()) wrong_type(path, "a string", j);
+  const std::string& name = j.get_ref<const std::string&>();
+  std::string known;
+  for (const auto& entry : names_of(value)) {
+    if (name == entry.name) {
+      value = entry.value;
+      return;
+    }
+    known += known.empty() ? "" : ", ";
+    known += entry.name;
+  }
+  fail(path, "'" + name + "' is not one of " + known);  // quoted as grid.preset's message is
+}
+
+template <Record T>
+void decode(const json& j, const std::string& path, T& record);
+
+template <class T, std::size_t N>
+void decode(const json& j, const std::string& path, std::array<T, N>& value) {
+  if (!j.is_array() || j.size() != N) {
+    wrong_type(path, ("an array of " + std::to_string(N) + " elements").c_str(), j);
+  }
+  for (std::size_t n = 0; n < N; ++n) decode(j[n], path + "[" + std::to_string(n) + "]", value[n]);
+}
+
+template <class T>
+void decode(const json& j, const std::string& path, std::vector<T>& value) {
+  if (!j.is_array()) wrong_type(path, "an array", j);
+  value.assign(j.size(), T{});
+  for (std::size_t n = 0; n < j.size(); ++n) {
+    decode(j[n], path + "[" + std::to_string(n) + "]", value[n]);
+  }
+}
+
+// null stands for "absent", as to_json writes it.
+template <class T>
+void decode(const json& j, const std::string& path, std::optional<T>& value) {
+  if (j.is_null()) {
+    value.reset();
+    return;
+  }
+  decode(j, path, value.emplace());
+}
+
+// Present keys overwrite the defaults already in `record`; keys not in its field list are refused.
+template <Record T>
+void decode(const json& j, const std::string& path, T& record) {
+  if (!j.is_object()) wrong_type(path, "an object", j);
+  std::vector<std::string> known;
+  fields(record, [&](const char* key, auto& member) {
+    known.emplace_back(key);
+    if (const auto it = j.find(key); it != j.end()) decode(*it, join(path, key), member);
+  });
+  for (const auto& item : j.items()) {
+    if (std::find(known.begin(), known.end(), item.key()) != known.end()) continue;
+    std::string list;
+    for (const std::string& key : known) list += (list.empty() ? "" : ", ") + key;
+    fail(join(path, item.key()), "unknown key (known: " + list + ")");
+  }
+}
+
+// The node at a dotted path, const or not; every key on the way must exist.
+template <class Json>
+Json& walk(Json& root, std::string_view dotted) {
+  Json* node = &root;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = dotted.find('.', start);
+    const std::string key(dotted.substr(start, dot - start));  // to the end for npos
+    const auto it = node->find(key);  // end() for a node that is not an object
+    if (it == node->end()) fail(std::string(dotted), "unknown key '" + key + "'");
+    node = &*it;
+    if (dot == std::string_view::npos) return *node;
+    start = dot + 1;
+  }
+}
+
+}  // namespace
+
+CaseSpec parse_case(const nlohmann::json& j) {
+  CaseSpec spec;
+  decode(j, "", spec);
+  validate(spec);
+  return spec;
+}
+
+CaseSpec parse_case_text(std::string_view text) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
+    throw std::invalid_argument(std::string("case: not valid JSON: ") + e.what());
+  }
+  return parse_case(j);
+}
+
+nlohmann::json to_json(const CaseSpec& spec) { return encode(spec); }
+
+std::string case_fingerprint(const CaseSpec& spec) {
+  constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
+  constexpr std::uint64_t kFnvPrime = 1099511628211ull;
+  std::uint64_t hash = kFnvOffset;
+  for (const unsigned char c : to_json(spec).dump()) {
+    hash ^= c;
+    hash *= kFnvPrime;
+  }
+  constexpr char kHex[] = "0123456789abcdef";
+  std::string digest(16, '0');
+  for (int n = 15; n >= 0; --n, hash >>= 4) digest[n] = kHex[hash & 0xf];
+  return digest;
+}
+
+nlohmann::json get_path(const nlohmann::json& j, std::string_view dotted) {
+  return walk(j, dotted);
+}
+
+void set_path(nlohmann::json& j, std::string_view dotted, nlohmann::json value) {
+  walk(j, dotted) = std::move(value);
+}
+
+}  // namespace rollsim

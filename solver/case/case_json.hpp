@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: MIT
+// A case as JSON: parsing with path-named errors, the resolved case written back, its
+// fingerprint, and dotted-path access for studies that vary one key.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+#include "case/case.hpp"
+
+namespace rollsim {
+
+// Reads a case: missing keys take their defaults; an unknown key, a value of the wrong type
+// (2.5 for an integer), an unknown enum name or a value out of range (validate) throws
+// std::invalid_argument whose message starts with the key's path ("flow.mach: ...").
+CaseSpec parse_case(const nlohmann::json& j);
+
+// The same from text; text that is not JSON throws "case: not valid JSON: ...".
+CaseSpec parse_case_text(std::string_view text);
+
+// The resolved case: every key present (grid.dims null when absent), so that
+// parse_case(to_json(c)) == c.
+nlohmann::json to_json(const CaseSpec& spec);
+
+// 16 hex digits, FNV-1a 64 of to_json(spec).dump(): it covers every field, name included, and is
+// stable because that dump has sorted keys and shortest round-trip numbers.
+std::string case_fingerprint(const CaseSpec& spec);
+
+// The value at a dotted object path ("numerics.dissipation.vis4"); throws std::invalid_argument
+// naming the path if a key on it does not exist.
+nlohmann::json get_path(const nlohmann::json& j, std::string_view dotted);
+
+// Replaces the value at an existing dotted path, so apply it to a resolved case (to_json); a key
+// that does not exist throws, naming the path. The value is checked when the result is parsed.
+void set_path(nlohmann::json& j, std::string_view dotted, nlohmann::json value);
+
+}  // namespace rollsim

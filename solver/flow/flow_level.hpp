@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: MIT
+// The state and work arrays of the flow on one multigrid level: the block and its boundary
+// kinds, the scheme, the conservative state U and primitive W (both with ghost cells), and the
+// per-cell arrays of the pseudo-time step. R(U) is the net outward flux of each cell, so the
+// semi-discrete equations read V dU/dt + R(U) = 0, R = Q - D (+ the multigrid forcing P).
+#pragma once
+
+#include "bc/boundaries.hpp"
+#include "core/array3.hpp"
+#include "core/field.hpp"
+#include "core/state.hpp"
+#include "flux/scheme.hpp"
+#include "grid/block.hpp"
+
+namespace rollsim::flow {
+
+struct FlowLevel {
+  grid::Block block;
+  bc::BlockBoundaries bc;
+  flux::Scheme scheme;
+  Gas gas;
+  Prim free_stream;
+
+  Field<Cons> U;
+  Field<Prim> W;
+  Array3<Cons> U0;       // the state at the start of the RK step
+  Array3<Cons> Q;        // convective residual; after an RK stage, the total (smoothed) residual
+  Array3<Cons> D;        // dissipative residual, blended across the RK stages
+  Array3<Cons> forcing;  // multigrid forcing P (zero on the finest level)
+  Array3<Vec3> phi;      // scaled spectral radii (i, j, k) of each cell, for the dissipation
+  Array3<double> dt_over_volume;  // local pseudo time step / V
+};
+
+// A level on this block with U = free stream everywhere.
+FlowLevel make_flow_level(grid::Block block,
+                          const bc::BlockBoundaries& bc,
+                          const flux::Scheme& scheme,
+                          const Gas& gas,
+                          const Prim& free_stream);
+
+}  // namespace rollsim::flow

@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+// Forces and moments by integrating the surface pressure over wing and sting (geometry.md),
+// about the apex: coefficients of the force in body axes (C_X, C_Y, C_Z) and wind axes (C_D
+// along the free stream, C_L perpendicular to it in the vertical plane, C_Y sideways), and of
+// the moment about the body axes (C_l, C_m, C_n), all with q_inf S_ref (and l_ref). The port
+// (y < 0) and starboard (y > 0) halves, each with its half of the sting, are also reported
+// apart. The pressure is p - p_inf, so the open sting end at the outflow adds nothing, and the
+// surface pressure is the same wall pressure the residual uses.
+#pragma once
+
+#include "bc/boundaries.hpp"
+#include "core/field.hpp"
+#include "core/state.hpp"
+#include "grid/block.hpp"
+
+namespace rollsim::flow {
+
+struct ForceReferences {
+  double s_ref = 0.46;  // reference area [c_r^2] (testcase.md: 0.46 m^2 on a 1 m root chord)
+  double l_ref = 1.0;   // reference length of every moment [c_r]
+};
+
+struct HalfWing {
+  double CL = 0.0;  // lift of the half (wind axes)
+  double Cl = 0.0;  // rolling moment of the half about +x
+};
+
+struct ForceCoefficients {
+  Vec3 body_force = Vec3::Zero();  // (C_X, C_Y, C_Z), body axes
+  Vec3 moment = Vec3::Zero();      // (C_l, C_m, C_n) about the apex, body axes
+  double CL = 0.0;
+  double CD = 0.0;
+  double CY = 0.0;  // side force, wind axes
+  HalfWing port;
+  HalfWing starboard;
+
+  double Cl() const { return moment[0]; }
+  double Cm() const { return moment[1]; }
+  double Cn() const { return moment[2]; }
+};
+
+// The wall pressure of every k = 0 face (NaN-free; 0 on faces that are not walls) is the
+// one of bc::wall_pressure; alpha and phi set the wind axes.
+ForceCoefficients integrate_forces(const grid::Block& block,
+                                   const bc::BlockBoundaries& bc,
+                                   const Field<Prim>& W,
+                                   double p_inf,
+                                   double alpha_deg,
+                                   double phi_deg,
+                                   const ForceReferences& refs);
+
+// C_p = (p_w - p_inf) / q_inf of each k = 0 face (i, j); on wake-cut faces the mean of the two
+// cells beside the cut.
+Array3<double> surface_pressure_coefficient(const grid::Block& block,
+                                            const bc::BlockBoundaries& bc,
+                                            const Field<Prim>& W,
+                                            double p_inf);
+
+}  // namespace rollsim::flow

@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: MIT
+#include "flow/steady.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "flow/free_stream.hpp"
+#include "grid/c_o_grid.hpp"
+#include "grid/deformation.hpp"
+
+namespace rollsim::flow {
+
+grid::GridSpec grid_spec_of(const GridSettings& s) {
+  grid::GridSpec g = grid::grid_preset(s.preset);
+  if (s.dims) grid::set_dims(g, (*s.dims)[0], (*s.dims)[1], (*s.dims)[2]);
+  g.farfield_upstream = s.farfield_upstream;
+  g.wake_length = s.wake_length;
+  grid::validate(g);
+  return g;
+}
+
+SteadySolver::SteadySolver(const CaseSpec& spec) : spec_(spec) {
+  validate(spec_);
+  const grid::CoGrid grid = grid::generate_c_o_grid(grid_spec_of(spec_.grid));
+  Array3<Vec3> nodes = grid.nodes;
+  if (spec_.steady.delta_deg != 0.0) {
+    grid::ElevonDeformation(grid, grid::ElevonSpec{}).deform(spec_.steady.delta_deg, nodes);
+  }
+  const Gas gas{spec_.flow.gamma};
+  const Prim free_stream =
+      free_stream_state(spec_.flow.mach, spec_.flow.alpha_deg, spec_.steady.phi_deg, gas);
+  FlowLevel fine = make_flow_level(grid::make_block(grid.topology, std::move(nodes)),
+                                   bc::c_o_boundaries(),
+                                   flux::make_scheme(spec_.numerics, 0),
+                                   gas,
+                                   free_stream);
+  const MultigridSettings& mg = spec_.numerics.multigrid;
+  multigrid_ = std::make_unique<time::Multigrid>(
+      std::move(fine),
+      spec_.numerics,
+      time::MultigridOptions{mg.levels, mg.cycle, mg.pre_sweeps, mg.post_sweeps},
+      time::PseudoTime{spec_.numerics.cfl, {}});
+}
+
+void SteadySolver::set_state(const Array3<Cons>& U) {
+  FlowLevel& L = multigrid_->finest();
+  if (U.ni() != L.block.ci() || U.nj() != L.block.cj() || U.nk() != L.block.ck()) {
+    throw std::invalid_argument("steady.restart: the solution's cells do not match the grid's");
+  }
+  for (int k = 0; k < U.nk(); ++k) {
+    for (int j = 0; j < U.nj(); ++j) {
+      for (int i = 0; i < U.ni(); ++i) L.U(i, j, k) = U(i, j, k);
+    }
+  }
+  bc::update_primitives_and_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);
+}
+
+Array3<Cons> SteadySolver::state() const {
+  const FlowLevel& L = multigrid_->finest();
+  Array3<Cons> U(L.block.ci(), L.block.cj(), L.block.ck(), Cons());
+  for (int k = 0; k < U.nk(); ++k) {
+    for (int j = 0; j < U.nj(); ++j) {
+      for (int i = 0; i < U.ni(); ++i) U(i, j, k) = L.U(i, j, k);
+    }
+  }
+  return U;
+}
+
+ForceCoefficients SteadySolver::forces() const {
+  const FlowLevel& L = multigrid_->finest();
+  return integrate_forces(
+      L.block,
+      L.bc,
+      L.W,
+      L.free_stream.p(),
+      spec_.flow.alpha_deg,
+      spec_.steady.phi_deg,
+      ForceReferences{spec_.motion.s_ref / (spec_.motion.l_ref * spec_.motion.l_ref), 1.0});
+}
+
+SteadyOutcome SteadySolver::solve(const std::function<void(const CycleRecord&)>& progress) {
+  SteadyOutcome out;
+  double first = 0.0;
+  for (int cycle = 1; cycle <= spec_.steady.max_cycles; ++cycle) {
+    const double residual = multigrid_->cycle();
+    if (!std::isfinite(residual)) {
+      throw std::runtime_error("steady: the residual is not finite at cycle " +
+                               std::to_string(cycle) + " (lower numerics.cfl?)");
+    }
+    if (cycle == 1) first = residual;
+    const ForceCoefficients f = forces();
+    const CycleRecord record{cycle, residual, f.CL, f.Cl()};
+    out.history.push_back(record);
+    if (progress) progress(record);
+    out.cycles = cycle;
+    out.residual_drop_orders = first > 0.0 && residual > 0.0 ? std::log10(first / residual) : 0.0;
+    if (residual == 0.0 || out.residual_drop_orders >= spec_.steady.residual_drop) {
+      out.converged = true;
+      break;
+    }
+  }
+  out.forces = forces();
+  return out;
+}
+
+}  // namespace rollsim::flow

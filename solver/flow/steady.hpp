@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+// One steady solution of a case at its roll angle and elevon deflection (steady.phi_deg,
+// steady.delta_deg): the grid generated and deformed, the free stream in body axes, multigrid
+// cycles until the density residual has dropped by steady.residual_drop orders or
+// steady.max_cycles were run. No I/O: progress goes through a callback.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "case/case.hpp"
+#include "flow/forces.hpp"
+#include "grid/block.hpp"
+#include "grid/grid_spec.hpp"
+#include "time/multigrid.hpp"
+
+namespace rollsim::flow {
+
+struct CycleRecord {
+  int cycle = 0;
+  double residual = 0.0;  // RMS density residual of the cycle's first fine stage
+  double CL = 0.0;
+  double Cl = 0.0;
+};
+
+struct SteadyOutcome {
+  int cycles = 0;
+  double residual_drop_orders = 0.0;  // log10(first residual / last residual)
+  bool converged = false;             // the requested drop was reached
+  ForceCoefficients forces;
+  std::vector<CycleRecord> history;
+};
+
+// The grid settings of the case as the generator's settings.
+grid::GridSpec grid_spec_of(const GridSettings& settings);
+
+class SteadySolver {
+ public:
+  explicit SteadySolver(const CaseSpec& spec);
+
+  // Starts from this state (the interior cells of the finest level) instead of the free stream.
+  void set_state(const Array3<Cons>& U);
+  Array3<Cons> state() const;
+
+  // Runs cycles; progress(record) is called after every cycle.
+  SteadyOutcome solve(const std::function<void(const CycleRecord&)>& progress = {});
+
+  ForceCoefficients forces() const;
+  const FlowLevel& finest() const { return multigrid_->finest(); }
+  const CaseSpec& spec() const { return spec_; }
+  int levels() const { return multigrid_->levels(); }
+
+ private:
+  CaseSpec spec_;
+  std::unique_ptr<time::Multigrid> multigrid_;
+};
+
+}  // namespace rollsim::flow

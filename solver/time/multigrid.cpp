@@ -1,0 +1,172 @@
+// SPDX-License-Identifier: MIT
+#include "time/multigrid.hpp"
+
+#include <utility>
+
+#include "flow/residual.hpp"
+
+namespace rollsim::time {
+namespace {
+
+double smoothing_of(const NumericsSettings& n) {
+  return n.smoothing < 0.0 ? smoothing_for_cfl(n.cfl) : n.smoothing;
+}
+
+ResidualSmoother smoother_for(const flow::FlowLevel& L, double eps) {
+  return ResidualSmoother(
+      L.block.ci(), L.block.cj(), L.block.ck(), eps, L.bc.j == bc::Side::kPeriodic);
+}
+
+// Whether a state is physical (positive density and pressure).
+bool admissible(const Cons& u, const Gas& gas) {
+  return u.rho() > 0.0 && to_prim(u, gas).p() > 0.0;
+}
+
+}  // namespace
+
+Multigrid::Multigrid(flow::FlowLevel fine,
+                     const NumericsSettings& numerics,
+                     const MultigridOptions& options,
+                     const PseudoTime& pseudo_time)
+    : options_(options), pseudo_time_(pseudo_time) {
+  const double eps = smoothing_of(numerics);
+  levels_.push_back(std::move(fine));
+  smoothers_.push_back(smoother_for(levels_.front(), eps));
+  restricted_.emplace_back();
+  while (static_cast<int>(levels_.size()) < options.levels) {
+    const flow::FlowLevel& f = levels_.back();
+    grid::Coarsening plan = grid::plan_coarsening(f.block.topology);
+    if (!grid::coarsens(f.block.topology, plan)) break;
+    grid::Block coarse_block = grid::make_block(grid::coarse_topology(f.block.topology, plan),
+                                                grid::coarse_nodes(f.block.nodes, plan));
+    const int l = static_cast<int>(levels_.size());
+    flow::FlowLevel coarse = flow::make_flow_level(
+        std::move(coarse_block), f.bc, flux::make_scheme(numerics, l), f.gas, f.free_stream);
+    const bool periodic = f.bc.j == bc::Side::kPeriodic;
+    prolongation_.push_back({grid::prolongation_weights(plan.i, false),
+                             grid::prolongation_weights(plan.j, periodic),
+                             grid::prolongation_weights(plan.k, false)});
+    plans_.push_back(std::move(plan));
+    restricted_.push_back(coarse.U0);
+    smoothers_.push_back(smoother_for(coarse, eps));
+    levels_.push_back(std::move(coarse));
+  }
+}
+
+void Multigrid::update_coarse_geometry() {
+  for (std::size_t l = 1; l < levels_.size(); ++l) {
+    const flow::FlowLevel& f = levels_[l - 1];
+    flow::FlowLevel& c = levels_[l];
+    c.block = grid::make_block(c.block.topology, grid::coarse_nodes(f.block.nodes, plans_[l - 1]));
+  }
+}
+
+double Multigrid::cycle() {
+  const double residual = rk5_step(levels_.front(), smoothers_.front(), pseudo_time_);
+  if (levels_.size() > 1) {
+    restrict_to(1);
+    const int visits = options_.cycle == CycleKind::kW ? 2 : 1;
+    for (int v = 0; v < visits; ++v) visit(1);
+    prolong_correction(1);
+  }
+  return residual;
+}
+
+void Multigrid::visit(int l) {
+  flow::FlowLevel& L = levels_[l];
+  for (int s = 0; s < options_.pre_sweeps; ++s) rk5_step(L, smoothers_[l], pseudo_time_);
+  if (l + 1 < levels()) {
+    restrict_to(l + 1);
+    const int visits = options_.cycle == CycleKind::kW ? 2 : 1;
+    for (int v = 0; v < visits; ++v) visit(l + 1);
+    prolong_correction(l + 1);
+    for (int s = 0; s < options_.post_sweeps; ++s) rk5_step(L, smoothers_[l], pseudo_time_);
+  }
+}
+
+// U_c = sum V_f U_f / sum V_f; P_c = sum R_f(U_f) - R_c(U_c).
+void Multigrid::restrict_to(int c) {
+  flow::FlowLevel& F = levels_[c - 1];
+  flow::FlowLevel& C = levels_[c];
+  const grid::Coarsening& plan = plans_[c - 1];
+  full_residual(F, pseudo_time_.cfl);  // F.Q = R_f(U_f)
+#pragma omp parallel for
+  for (int kc = 0; kc < C.block.ck(); ++kc) {
+    for (int jc = 0; jc < C.block.cj(); ++jc) {
+      for (int ic = 0; ic < C.block.ci(); ++ic) {
+        Vec5 state = Vec5::Zero();
+        Vec5 residual = Vec5::Zero();
+        double volume = 0.0;
+        for (int k = plan.k.nodes[kc]; k < plan.k.nodes[kc + 1]; ++k) {
+          for (int j = plan.j.nodes[jc]; j < plan.j.nodes[jc + 1]; ++j) {
+            for (int i = plan.i.nodes[ic]; i < plan.i.nodes[ic + 1]; ++i) {
+              const double v = F.block.metrics.volume(i, j, k);
+              state += v * F.U(i, j, k).q;
+              residual += F.Q(i, j, k).q;
+              volume += v;
+            }
+          }
+        }
+        C.U(ic, jc, kc) = Cons(Vec5(state / volume));
+        C.forcing(ic, jc, kc) = Cons(residual);
+      }
+    }
+  }
+  // The forcing is relative to the coarse residual without forcing.
+  Array3<Cons> summed = std::move(C.forcing);
+  C.forcing = Array3<Cons>(C.block.ci(), C.block.cj(), C.block.ck(), Cons());
+  full_residual(C, pseudo_time_.cfl);
+  const std::size_t n = summed.size();
+#pragma omp parallel for
+  for (std::size_t cell = 0; cell < n; ++cell) {
+    summed.data()[cell].q -= C.Q.data()[cell].q;
+  }
+  C.forcing = std::move(summed);
+  Array3<Cons>& start = restricted_[c];
+#pragma omp parallel for
+  for (int kc = 0; kc < C.block.ck(); ++kc) {
+    for (int jc = 0; jc < C.block.cj(); ++jc) {
+      for (int ic = 0; ic < C.block.ci(); ++ic) start(ic, jc, kc) = C.U(ic, jc, kc);
+    }
+  }
+}
+
+// U_f += I (U_c - U_c^0), cell by cell, where the corrected state stays physical.
+void Multigrid::prolong_correction(int c) {
+  flow::FlowLevel& F = levels_[c - 1];
+  const flow::FlowLevel& C = levels_[c];
+  const Array3<Cons>& start = restricted_[c];
+  const auto& [pi, pj, pk] = prolongation_[c - 1];
+  Array3<Cons> delta(C.block.ci(), C.block.cj(), C.block.ck(), Cons());
+#pragma omp parallel for
+  for (int kc = 0; kc < C.block.ck(); ++kc) {
+    for (int jc = 0; jc < C.block.cj(); ++jc) {
+      for (int ic = 0; ic < C.block.ci(); ++ic) {
+        delta(ic, jc, kc).q = C.U(ic, jc, kc).q - start(ic, jc, kc).q;
+      }
+    }
+  }
+#pragma omp parallel for
+  for (int k = 0; k < F.block.ck(); ++k) {
+    for (int j = 0; j < F.block.cj(); ++j) {
+      for (int i = 0; i < F.block.ci(); ++i) {
+        Vec5 d = Vec5::Zero();
+        const int ks[2] = {pk.lo[k], pk.hi[k]};
+        const int js[2] = {pj.lo[j], pj.hi[j]};
+        const int is[2] = {pi.lo[i], pi.hi[i]};
+        const double wk[2] = {1.0 - pk.w[k], pk.w[k]};
+        const double wj[2] = {1.0 - pj.w[j], pj.w[j]};
+        const double wi[2] = {1.0 - pi.w[i], pi.w[i]};
+        for (int a = 0; a < 2; ++a) {
+          for (int b = 0; b < 2; ++b) {
+            for (int e = 0; e < 2; ++e) d += (wk[a] * wj[b] * wi[e]) * delta(is[e], js[b], ks[a]).q;
+          }
+        }
+        const Cons corrected(Vec5(F.U(i, j, k).q + d));
+        if (admissible(corrected, F.gas)) F.U(i, j, k) = corrected;
+      }
+    }
+  }
+}
+
+}  // namespace rollsim::time

@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: MIT
+// The 5-stage hybrid Runge-Kutta pseudo-time step (Jameson, Schmidt and Turkel; Martinelli):
+//
+//   U^(s) = U^(0) - alpha_s dt / V [Q(U^(s-1)) - D^(s-1) + P],
+//   D^(s-1) = beta_s D(U^(s-1)) + (1 - beta_s) D^(s-2),
+//
+// with the dissipation evaluated at stages 1, 3 and 5 only and blended, local time steps and
+// implicit residual smoothing of each stage's residual.
+#pragma once
+
+#include <array>
+
+#include "flow/flow_level.hpp"
+#include "time/residual_smoothing.hpp"
+
+namespace rollsim::time {
+
+struct Rk5Coeffs {
+  std::array<double, 5> alpha{0.25, 1.0 / 6.0, 0.375, 0.5, 1.0};
+  std::array<double, 5> beta{1.0, 0.0, 0.56, 0.0, 0.44};
+};
+
+struct PseudoTime {
+  double cfl = 6.0;
+  Rk5Coeffs rk;
+};
+
+// One RK5 step of the level; returns the RMS density residual (R_rho / V) of its first stage.
+double rk5_step(flow::FlowLevel& level, const ResidualSmoother& smoother, const PseudoTime& pt);
+
+// R = Q - D + P of the level at its current U (ghosts and time step refreshed), into level.Q.
+void full_residual(flow::FlowLevel& level, double cfl);
+
+// sqrt(sum over cells of (R_rho / V)^2 / cells) of level.Q, summed plane by plane in order.
+double rms_density_residual(const flow::FlowLevel& level);
+
+}  // namespace rollsim::time
