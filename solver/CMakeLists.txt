@@ -3,6 +3,7 @@
 add_library(rollsim_numerics
   bc/boundaries.cpp
   case/case.cpp
+  flow/breakdown.cpp
   flow/flow_level.cpp
   flow/forces.cpp
   flow/residual.cpp
@@ -31,6 +32,7 @@ add_library(rollsim_io
   io/grid_hdf5.cpp
   io/hdf5_file.cpp
   io/plot3d.cpp
+  io/solution_hdf5.cpp
   io/vtk_writer.cpp
 )
 target_include_directories(rollsim_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
@@ -38,5 +40,5 @@ target_link_libraries(rollsim_io
   PUBLIC rollsim_numerics ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json
   PRIVATE rollsim_warnings)
 
-add_executable(rollsim app/main.cpp app/grid_command.cpp)
+add_executable(rollsim app/main.cpp app/grid_command.cpp app/steady_command.cpp)
 target_link_libraries(rollsim PRIVATE rollsim_io CLI11::CLI11 rollsim_warnings)

@@ -6,6 +6,7 @@ add_executable(rollsim_solver_tests
   solver/c_o_grid_test.cpp
   solver/deformation_test.cpp
   solver/flow_test.cpp
+  solver/flow_verification_test.cpp
   solver/grid_io_test.cpp
   solver/jst_test.cpp
   solver/metrics_test.cpp
@@ -35,3 +36,7 @@ gtest_discover_tests(rollsim_case_tests
 add_test(NAME cli.grid_summary_and_files
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/grid_cli_test.sh $<TARGET_FILE:rollsim>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_grid)
+add_test(NAME cli.steady_result_files_and_restart
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/steady_cli_test.sh $<TARGET_FILE:rollsim>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_steady)
+set_tests_properties(cli.steady_result_files_and_restart PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -5,11 +5,13 @@
 #include <iostream>
 
 #include "app/grid_command.hpp"
+#include "app/steady_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"rollsim: coupled CFD / roll dynamics of a free-to-roll delta wing"};
   app.require_subcommand(1);
   rollsim::app::add_grid_command(app);
+  rollsim::app::add_steady_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

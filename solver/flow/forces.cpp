@@ -16,7 +16,7 @@ ForceCoefficients integrate_forces(const grid::Block& b,
   Vec3 force[2] = {Vec3::Zero(), Vec3::Zero()};  // port, starboard
   Vec3 moment[2] = {Vec3::Zero(), Vec3::Zero()};
   for (int j = 0; j < b.cj(); ++j) {
-    for (int i = 0; i < b.ci(); ++i) {
+    for (int i = 0; i < b.topology.i_trailing_edge; ++i) {
       if (!bc::is_wall_face(b, bc, i, j)) continue;
       const Vec3& S = b.metrics.face_k(i, j, 0);  // points from the body into the flow
       const double p = bc::wall_pressure(W(i, j, 0), W(i, j, 1)) - p_inf;

@@ -26,10 +26,22 @@ SteadySolver::SteadySolver(const CaseSpec& spec) : spec_(spec) {
   if (spec_.steady.delta_deg != 0.0) {
     grid::ElevonDeformation(grid, grid::ElevonSpec{}).deform(spec_.steady.delta_deg, nodes);
   }
+  build(grid.topology, std::move(nodes));
+}
+
+SteadySolver::SteadySolver(const CaseSpec& spec,
+                           const grid::CoGridTopology& topology,
+                           Array3<Vec3> nodes)
+    : spec_(spec) {
+  validate(spec_);
+  build(topology, std::move(nodes));
+}
+
+void SteadySolver::build(const grid::CoGridTopology& topology, Array3<Vec3> nodes) {
   const Gas gas{spec_.flow.gamma};
   const Prim free_stream =
       free_stream_state(spec_.flow.mach, spec_.flow.alpha_deg, spec_.steady.phi_deg, gas);
-  FlowLevel fine = make_flow_level(grid::make_block(grid.topology, std::move(nodes)),
+  FlowLevel fine = make_flow_level(grid::make_block(topology, std::move(nodes)),
                                    bc::c_o_boundaries(),
                                    flux::make_scheme(spec_.numerics, 0),
                                    gas,
@@ -76,6 +88,11 @@ ForceCoefficients SteadySolver::forces() const {
       spec_.flow.alpha_deg,
       spec_.steady.phi_deg,
       ForceReferences{spec_.motion.s_ref / (spec_.motion.l_ref * spec_.motion.l_ref), 1.0});
+}
+
+VortexBreakdown SteadySolver::breakdown() const {
+  const FlowLevel& L = multigrid_->finest();
+  return detect_breakdown(L.block, L.W, L.free_stream, L.gas);
 }
 
 SteadyOutcome SteadySolver::solve(const std::function<void(const CycleRecord&)>& progress) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "case/case.hpp"
+#include "flow/breakdown.hpp"
 #include "flow/forces.hpp"
 #include "grid/block.hpp"
 #include "grid/grid_spec.hpp"
@@ -37,7 +38,10 @@ grid::GridSpec grid_spec_of(const GridSettings& settings);
 
 class SteadySolver {
  public:
+  // On the case's grid, generated and deflected by steady.delta_deg.
   explicit SteadySolver(const CaseSpec& spec);
+  // On these nodes (already deflected as they should be) of a grid with this topology.
+  SteadySolver(const CaseSpec& spec, const grid::CoGridTopology& topology, Array3<Vec3> nodes);
 
   // Starts from this state (the interior cells of the finest level) instead of the free stream.
   void set_state(const Array3<Cons>& U);
@@ -47,11 +51,14 @@ class SteadySolver {
   SteadyOutcome solve(const std::function<void(const CycleRecord&)>& progress = {});
 
   ForceCoefficients forces() const;
+  VortexBreakdown breakdown() const;
   const FlowLevel& finest() const { return multigrid_->finest(); }
   const CaseSpec& spec() const { return spec_; }
   int levels() const { return multigrid_->levels(); }
 
  private:
+  void build(const grid::CoGridTopology& topology, Array3<Vec3> nodes);
+
   CaseSpec spec_;
   std::unique_ptr<time::Multigrid> multigrid_;
 };

@@ -64,6 +64,27 @@ void write_topology(Hdf5File& f, const grid::CoGridTopology& t) {
 
 }  // namespace
 
+void write_node_datasets(Hdf5File& f, const Array3<Vec3>& x) {
+  std::vector<double> component(x.size());
+  for (int c = 0; c < 3; ++c) {
+    for (std::size_t n = 0; n < x.size(); ++n) component[n] = x.data()[n][c];
+    f.write_dataset(kNodeDatasets[c], shape_kji(x.ni(), x.nj(), x.nk()), component.data());
+  }
+}
+
+Array3<Vec3> read_node_datasets(const Hdf5File& f, int ni, int nj, int nk) {
+  Array3<Vec3> x(ni, nj, nk, Vec3::Zero());
+  for (int c = 0; c < 3; ++c) {
+    std::vector<hsize_t> shape;
+    const std::vector<double> values = f.read_dataset(kNodeDatasets[c], shape);
+    if (shape != shape_kji(ni, nj, nk)) {
+      throw std::runtime_error(f.path() + ": " + kNodeDatasets[c] + " has the wrong shape");
+    }
+    for (std::size_t n = 0; n < values.size(); ++n) x.data()[n][c] = values[n];
+  }
+  return x;
+}
+
 void write_grid_hdf5(const std::string& path, const GridFile& file) {
   const grid::CoGrid& g = file.grid;
   const Array3<Vec3>& x = g.nodes;
@@ -87,12 +108,7 @@ void write_grid_hdf5(const std::string& path, const GridFile& file) {
       f.write_attribute(kElevon, field.name, file.elevon.*field.member);
     }
 
-    std::vector<double> component(x.size());
-    const char* names[3] = {"/grid/x", "/grid/y", "/grid/z"};
-    for (int c = 0; c < 3; ++c) {
-      for (std::size_t n = 0; n < x.size(); ++n) component[n] = x.data()[n][c];
-      f.write_dataset(names[c], shape_kji(x.ni(), x.nj(), x.nk()), component.data());
-    }
+    write_node_datasets(f, x);
     f.write_dataset("/grid/station_x", {g.station_x.size()}, g.station_x.data());
     f.write_dataset("/grid/level_tau", {g.level_tau.size()}, g.level_tau.data());
     const Array3<double>& v = metrics.volume;
@@ -134,16 +150,7 @@ GridFile read_grid_hdf5(const std::string& path) {
     throw std::runtime_error(path + ": /grid index attributes disagree with /grid/spec");
   }
 
-  const std::vector<hsize_t> expected = shape_kji(t.ni, t.nj, t.nk);
-  g.nodes = Array3<Vec3>(t.ni, t.nj, t.nk, Vec3::Zero());
-  const char* names[3] = {"/grid/x", "/grid/y", "/grid/z"};
-  for (int c = 0; c < 3; ++c) {
-    std::vector<hsize_t> shape;
-    const std::vector<double> values = f.read_dataset(names[c], shape);
-    if (shape != expected)
-      throw std::runtime_error(path + ": " + names[c] + " has the wrong shape");
-    for (std::size_t n = 0; n < values.size(); ++n) g.nodes.data()[n][c] = values[n];
-  }
+  g.nodes = read_node_datasets(f, t.ni, t.nj, t.nk);
   std::vector<hsize_t> shape;
   g.station_x = f.read_dataset("/grid/station_x", shape);
   if (g.station_x.size() != static_cast<std::size_t>(t.ni)) {

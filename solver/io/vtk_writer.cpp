@@ -64,7 +64,8 @@ void write_vtk_volume(const std::string& path,
 
 void write_vtk_surface(const std::string& path,
                        const Array3<Vec3>& x,
-                       const grid::CoGridTopology& t) {
+                       const grid::CoGridTopology& t,
+                       const Array3<double>* surface_cp) {
   std::vector<char> out;
   put_header(out, "rollsim body surface and wake cut", x.ni(), x.nj(), 1);
   for (int j = 0; j < x.nj(); ++j) {
@@ -78,6 +79,12 @@ void write_vtk_surface(const std::string& path,
   for (int j = 0; j < x.nj(); ++j) {
     for (int i = 0; i < x.ni(); ++i)
       put_big_endian<std::int32_t>(out, t.is_wall_node(i, j) ? 1 : 0);
+  }
+  if (surface_cp != nullptr) {
+    put_text(out,
+             "\nCELL_DATA " + std::to_string(surface_cp->size()) +
+                 "\nSCALARS Cp double 1\nLOOKUP_TABLE default\n");
+    for (double cp : *surface_cp) put_big_endian(out, cp);
   }
   put_text(out, "\n");
   write_bytes(path, out);

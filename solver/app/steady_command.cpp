@@ -1,0 +1,205 @@
+// SPDX-License-Identifier: MIT
+#include "app/steady_command.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "case/case_json.hpp"
+#include "flow/steady.hpp"
+#include "io/grid_hdf5.hpp"
+#include "io/solution_hdf5.hpp"
+#include "io/vtk_writer.hpp"
+
+namespace rollsim::app {
+namespace {
+
+struct SteadyOptions {
+  std::string case_file;
+  std::string grid_file;
+  std::optional<std::string> preset;
+  std::optional<double> phi_deg;
+  std::optional<double> delta_deg;
+  std::optional<std::string> scheme;
+  std::optional<double> vis4;
+  std::optional<int> cycles;
+  std::string out;
+};
+
+// The case file (or the defaults), with the flags applied through the same parser, so a flag's
+// value is checked like the file's and named by its case path.
+CaseSpec resolve_case(const SteadyOptions& o) {
+  nlohmann::json j = to_json(CaseSpec{});
+  if (!o.case_file.empty()) {
+    std::ifstream in(o.case_file);
+    if (!in) throw std::runtime_error(o.case_file + ": cannot read the case file");
+    std::stringstream text;
+    text << in.rdbuf();
+    j = to_json(parse_case_text(text.str()));
+  }
+  if (o.preset) set_path(j, "grid.preset", *o.preset);
+  if (o.phi_deg) set_path(j, "steady.phi_deg", *o.phi_deg);
+  if (o.delta_deg) set_path(j, "steady.delta_deg", *o.delta_deg);
+  if (o.scheme) set_path(j, "numerics.scheme", *o.scheme);
+  if (o.vis4) set_path(j, "numerics.dissipation.vis4", *o.vis4);
+  if (o.cycles) set_path(j, "steady.max_cycles", *o.cycles);
+  return parse_case(j);
+}
+
+nlohmann::json optional_x(const std::optional<double>& x) {
+  return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
+}
+
+void write_convergence_csv(const std::string& path, const flow::SteadyOutcome& out) {
+  std::ofstream csv(path);
+  csv << "cycle,residual,CL,Cl\n";
+  csv.precision(10);
+  for (const flow::CycleRecord& r : out.history) {
+    csv << r.cycle << "," << r.residual << "," << r.CL << "," << r.Cl << "\n";
+  }
+  if (!csv) throw std::runtime_error(path + ": cannot write");
+}
+
+int run_steady(const SteadyOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  CaseSpec spec = resolve_case(o);
+  std::unique_ptr<flow::SteadySolver> solver;
+  if (!o.grid_file.empty()) {
+    io::GridFile g = io::read_grid_hdf5(o.grid_file);
+    spec.steady.delta_deg = g.delta_deg;  // the file's nodes carry their own deflection
+    solver = std::make_unique<flow::SteadySolver>(spec, g.grid.topology, std::move(g.grid.nodes));
+  } else {
+    solver = std::make_unique<flow::SteadySolver>(spec);
+  }
+  if (!spec.steady.restart.empty()) {
+    const io::SolutionFile restart = io::read_solution_hdf5(spec.steady.restart);
+    solver->set_state(restart.U);
+    std::printf(
+        "steady: restarting from %s (%ld cycles)\n", spec.steady.restart.c_str(), restart.cycles);
+  }
+  const grid::CoGridTopology& t = solver->finest().block.topology;
+  std::printf(
+      "steady: %s grid %d x %d x %d, %d multigrid levels, %s, phi %g deg, delta %g deg, "
+      "%d threads\n",
+      spec.grid.preset.c_str(),
+      t.ni,
+      t.nj,
+      t.nk,
+      solver->levels(),
+      to_json(spec)["numerics"]["scheme"].get<std::string>().c_str(),
+      spec.steady.phi_deg,
+      spec.steady.delta_deg,
+      omp_get_max_threads());
+  std::fflush(stdout);
+
+  double first = 0.0;
+  const int every = spec.output.progress_every;
+  const flow::SteadyOutcome out = solver->solve([&](const flow::CycleRecord& r) {
+    if (r.cycle == 1) first = r.residual;
+    if (r.cycle % every != 0 && r.cycle != 1) return;
+    const double drop = first > 0.0 && r.residual > 0.0 ? std::log10(first / r.residual) : 0.0;
+    const double s = elapsed();
+    // Time left from the drop rate so far, or from the cycle budget, whichever comes first.
+    const double by_cycles = s / r.cycle * (spec.steady.max_cycles - r.cycle);
+    const double by_drop = drop > 0.0 ? s / drop * (spec.steady.residual_drop - drop) : by_cycles;
+    std::printf(
+        "cycle %5d/%d  residual %.3e  drop %.2f/%.1f  CL %.5f  Cl %+.3e  %.1f s, ~%.0f s left\n",
+        r.cycle,
+        spec.steady.max_cycles,
+        r.residual,
+        drop,
+        spec.steady.residual_drop,
+        r.CL,
+        r.Cl,
+        s,
+        std::max(0.0, std::min(by_cycles, by_drop)));
+    std::fflush(stdout);
+  });
+  const flow::ForceCoefficients& f = out.forces;
+  const flow::VortexBreakdown b = solver->breakdown();
+
+  nlohmann::json result = {
+      {"case", spec.name},
+      {"case_fingerprint", case_fingerprint(spec)},
+      {"grid", {t.ni, t.nj, t.nk}},
+      {"phi_deg", spec.steady.phi_deg},
+      {"delta_deg", spec.steady.delta_deg},
+      {"CL", f.CL},
+      {"CD", f.CD},
+      {"CY", f.CY},
+      {"CX", f.body_force.x()},
+      {"CZ", f.body_force.z()},
+      {"Cl", f.Cl()},
+      {"Cm", f.Cm()},
+      {"Cn", f.Cn()},
+      {"CL_port", f.port.CL},
+      {"CL_starboard", f.starboard.CL},
+      {"Cl_port", f.port.Cl},
+      {"Cl_starboard", f.starboard.Cl},
+      {"breakdown_port_x", optional_x(b.port.x)},
+      {"breakdown_starboard_x", optional_x(b.starboard.x)},
+      {"cycles", out.cycles},
+      {"converged", out.converged},
+      {"residual_drop_orders", out.residual_drop_orders},
+      {"levels", solver->levels()},
+      {"threads", omp_get_max_threads()},
+  };
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    const std::string solution = o.out + "/solution.h5";
+    io::write_solution_hdf5(solution,
+                            {to_json(spec).dump(),
+                             case_fingerprint(spec),
+                             out.cycles,
+                             out.residual_drop_orders,
+                             solver->finest().block.nodes,
+                             solver->state()});
+    const flow::FlowLevel& L = solver->finest();
+    const Array3<double> cp =
+        flow::surface_pressure_coefficient(L.block, L.bc, L.W, L.free_stream.p());
+    io::write_vtk_surface(o.out + "/surface_cp.vtk", L.block.nodes, t, &cp);
+    write_convergence_csv(o.out + "/convergence.csv", out);
+    result["out"] = o.out;
+  }
+  result["wall_s"] = elapsed();
+  std::cout << result.dump() << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+void add_steady_command(CLI::App& app) {
+  auto options = std::make_shared<SteadyOptions>();
+  CLI::App* cmd = app.add_subcommand("steady", "Converge the steady flow of a case");
+  cmd->add_option("case", options->case_file, "case file (JSON); defaults when omitted")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--grid", options->grid_file, "grid file (HDF5 from `rollsim grid`)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--preset", options->preset, "grid.preset");
+  cmd->add_option("--phi", options->phi_deg, "steady.phi_deg: roll angle [deg]");
+  cmd->add_option("--delta", options->delta_deg, "steady.delta_deg: elevon deflection [deg]");
+  cmd->add_option("--scheme", options->scheme, "numerics.scheme: jst | roe-muscl");
+  cmd->add_option("--vis4", options->vis4, "numerics.dissipation.vis4");
+  cmd->add_option("--cycles", options->cycles, "steady.max_cycles");
+  cmd->add_option(
+      "--out", options->out, "directory for solution.h5, surface_cp.vtk, convergence.csv");
+  cmd->callback([options] {
+    const int code = run_steady(*options);
+    if (code != 0) throw CLI::RuntimeError(code);
+  });
+}
+
+}  // namespace rollsim::app

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# `rollsim steady` end to end on the tiny grid, checked with python3's json module and h5py:
+# the result line, the files, a restart from the written solution and the refusal of a bad
+# flag. Usage: steady_cli_test.sh ROLLSIM_BINARY SCRATCH_DIRECTORY
+set -euo pipefail
+
+if [ $# -ne 2 ]; then
+  echo "usage: $0 ROLLSIM_BINARY SCRATCH_DIRECTORY" >&2
+  exit 2
+fi
+rollsim=$1
+dir=$2
+
+fail() {
+  echo "steady cli: FAIL: $*" >&2
+  exit 1
+}
+
+mkdir -p "$dir"
+rm -rf "$dir/out" "$dir/restart" "$dir/stdout" "$dir/stderr" "$dir/case.json" "$dir/case2.json"
+
+# 1. A case file with flags on top; the last line of stdout is the JSON result.
+cat >"$dir/case.json" <<'JSON'
+{"name": "tiny steady", "grid": {"preset": "tiny"}, "steady": {"max_cycles": 40}}
+JSON
+"$rollsim" steady "$dir/case.json" --phi 10 --vis4 1.75 --out "$dir/out" >"$dir/stdout" \
+  2>"$dir/stderr" || { cat "$dir/stderr" >&2; fail "rollsim steady exited with $?"; }
+grep -q "^cycle " "$dir/stdout" || fail "no progress lines"
+tail -n 1 "$dir/stdout" | python3 -c '
+import json, math, sys
+r = json.loads(sys.stdin.read())
+for key in ["CL", "CD", "CY", "Cl", "Cm", "Cn", "cycles", "residual_drop_orders", "wall_s",
+            "breakdown_port_x", "breakdown_starboard_x"]:
+    assert key in r, "missing key " + key
+assert r["cycles"] == 40, r["cycles"]
+assert r["phi_deg"] == 10, r["phi_deg"]
+assert 0.0 < r["CL"] < 2.0 and math.isfinite(r["Cl"]), r
+assert r["Cl"] < 0.0, "a wing rolled starboard-up with its vortices intact rolls back: %g" % r["Cl"]
+' || fail "result line is wrong: $(tail -n 1 "$dir/stdout")"
+for f in solution.h5 surface_cp.vtk convergence.csv; do
+  [ -s "$dir/out/$f" ] || fail "missing $dir/out/$f"
+done
+[ "$(wc -l <"$dir/out/convergence.csv")" -eq 41 ] || fail "convergence.csv lacks rows"
+
+# 2. The solution file holds the resolved case (with the flags) and the state, for h5py alone.
+/usr/bin/python3 - "$dir/out/solution.h5" <<'PY' || fail "solution.h5 content"
+import json, sys
+import h5py, numpy as np
+with h5py.File(sys.argv[1], "r") as f:
+    case = json.loads(f.attrs["case"])
+    assert case["numerics"]["dissipation"]["vis4"] == 1.75
+    assert case["steady"]["phi_deg"] == 10
+    u = f["solution/U"][...]
+    assert u.shape == (6, 16, 9, 5), u.shape
+    assert np.all(u[..., 0] > 0) and np.all(np.isfinite(u))
+    assert f["grid/x"].shape == (7, 17, 10)
+PY
+
+# 3. Restarting from it continues the same solution: the first residual is far below a cold
+#    start's.
+cat >"$dir/case2.json" <<JSON
+{"grid": {"preset": "tiny"}, "steady": {"max_cycles": 3, "phi_deg": 10,
+ "restart": "$dir/out/solution.h5"}, "numerics": {"dissipation": {"vis4": 1.75}}}
+JSON
+"$rollsim" steady "$dir/case2.json" >"$dir/stdout" 2>"$dir/stderr" ||
+  { cat "$dir/stderr" >&2; fail "restart exited with $?"; }
+cold=$(sed -n 2p "$dir/out/convergence.csv" | cut -d, -f2)
+warm=$(grep "^cycle *1/" "$dir/stdout" | awk '{print $4}')
+python3 -c "import sys; sys.exit(0 if float('$warm') < 1e-2 * float('$cold') else 1)" ||
+  fail "restart residual $warm is not far below the cold start's $cold"
+
+# 4. A bad value is refused before any work, naming the case path.
+if "$rollsim" steady --preset tiny --vis4 -1 >"$dir/stdout" 2>"$dir/stderr"; then
+  fail "vis4 = -1 was accepted"
+fi
+grep -q "numerics.dissipation.vis4" "$dir/stderr" || fail "error does not name the path: $(cat "$dir/stderr")"
+echo "steady cli: ok"
