@@ -78,15 +78,13 @@ void update_primitives_and_ghosts(const grid::Block& b,
 #pragma omp parallel for
   for (int k = 0; k < nk; ++k) {
     for (int j = 0; j < nj; ++j) {
-      for (int g = 0; g < kGhost; ++g) {
-        if (bc.i_min == Side::kApexLine) {
-          copy_ghost(U, W, -1 - g, j, k, g, (j + nj / 2) % nj, k);
-        }
-        if (bc.i_max == Side::kFarField) {
-          const Prim w = far_field_state(
-              W(ni - 1, j, k), free_stream, m.face_i(ni, j, k), b.speed_i(ni, j, k), gas);
-          set_ghost(U, W, ni + g, j, k, w, gas);
-        }
+      if (bc.i_min == Side::kApexLine) {
+        for (int g = 0; g < kGhost; ++g) copy_ghost(U, W, -1 - g, j, k, g, (j + nj / 2) % nj, k);
+      }
+      if (bc.i_max == Side::kFarField) {
+        const Prim w = far_field_state(
+            W(ni - 1, j, k), free_stream, m.face_i(ni, j, k), b.speed_i(ni, j, k), gas);
+        for (int g = 0; g < kGhost; ++g) set_ghost(U, W, ni + g, j, k, w, gas);
       }
     }
   }
@@ -108,25 +106,21 @@ void update_primitives_and_ghosts(const grid::Block& b,
 #pragma omp parallel for
   for (int j = 0; j < nj; ++j) {
     for (int i = 0; i < ni; ++i) {
-      for (int g = 0; g < kGhost; ++g) {
-        if (bc.k_min == Side::kBody) {
+      if (bc.k_min == Side::kBody) {
+        const Vec3& wall = m.face_k(i, j, 0);
+        for (int g = 0; g < kGhost; ++g) {
           if (b.topology.is_cut_face(i, j)) {
             copy_ghost(U, W, i, j, -1 - g, i, b.topology.cut_partner_cell_j(j), g);
           } else {
-            set_ghost(U,
-                      W,
-                      i,
-                      j,
-                      -1 - g,
-                      mirrored_state(W(i, j, g), m.face_k(i, j, 0), b.speed_k(i, j, 0)),
-                      gas);
+            set_ghost(
+                U, W, i, j, -1 - g, mirrored_state(W(i, j, g), wall, b.speed_k(i, j, 0)), gas);
           }
         }
-        if (bc.k_max == Side::kFarField) {
-          const Prim w = far_field_state(
-              W(i, j, nk - 1), free_stream, m.face_k(i, j, nk), b.speed_k(i, j, nk), gas);
-          set_ghost(U, W, i, j, nk + g, w, gas);
-        }
+      }
+      if (bc.k_max == Side::kFarField) {
+        const Prim w = far_field_state(
+            W(i, j, nk - 1), free_stream, m.face_k(i, j, nk), b.speed_k(i, j, nk), gas);
+        for (int g = 0; g < kGhost; ++g) set_ghost(U, W, i, j, nk + g, w, gas);
       }
     }
   }

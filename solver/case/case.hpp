@@ -52,9 +52,9 @@ struct MultigridSettings {  // case key: numerics.multigrid
   int levels = 3;           // grid levels including the finest; 1 is single grid
   CycleKind cycle = CycleKind::kW;
   int pre_sweeps = 1;   // RK5 steps on a coarse level before going coarser
-  int post_sweeps = 0;  // RK5 steps on a coarse level after its correction
+  int post_sweeps = 1;  // RK5 steps on a coarse level after its correction
   // 2nd-difference coefficient of the scalar dissipation on coarse levels (jst family)
-  double coarse_vis2 = 0.05;
+  double coarse_vis2 = 0.1;
 
   bool operator==(const MultigridSettings&) const = default;
 };

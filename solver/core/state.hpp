@@ -73,37 +73,38 @@ struct Prim {
   double& operator[](int v) { return q[v]; }
 };
 
-// Linear algebra on a state: Cons with Cons and Prim with Prim, never mixed.
+// Linear algebra on a state: Cons with Cons and Prim with Prim, never mixed. Forced inline:
+// GCC otherwise keeps them as calls in the flux loops, where they cost a fifth of the time.
 template <class S>
 concept FlowState = std::same_as<S, Cons> || std::same_as<S, Prim>;
 
 template <FlowState S>
-S operator+(const S& a, const S& b) {
+[[gnu::always_inline]] inline S operator+(const S& a, const S& b) {
   return S(Vec5(a.q + b.q));
 }
 template <FlowState S>
-S operator-(const S& a, const S& b) {
+[[gnu::always_inline]] inline S operator-(const S& a, const S& b) {
   return S(Vec5(a.q - b.q));
 }
 template <FlowState S>
-S operator-(const S& a) {
+[[gnu::always_inline]] inline S operator-(const S& a) {
   return S(Vec5(-a.q));
 }
 template <FlowState S>
-S operator*(double s, const S& a) {
+[[gnu::always_inline]] inline S operator*(double s, const S& a) {
   return S(Vec5(s * a.q));
 }
 template <FlowState S>
-S operator*(const S& a, double s) {
+[[gnu::always_inline]] inline S operator*(const S& a, double s) {
   return S(Vec5(a.q * s));
 }
 template <FlowState S>
-S& operator+=(S& a, const S& b) {
+[[gnu::always_inline]] inline S& operator+=(S& a, const S& b) {
   a.q += b.q;
   return a;
 }
 template <FlowState S>
-S& operator-=(S& a, const S& b) {
+[[gnu::always_inline]] inline S& operator-=(S& a, const S& b) {
   a.q -= b.q;
   return a;
 }

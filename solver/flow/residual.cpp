@@ -210,10 +210,7 @@ void update_time_step(FlowLevel& L, double cfl) {
                                       L.gas);
         L.dt_over_volume(i, j, k) = cfl / (li + lj + lk);
         if (scaled) {
-          constexpr double z = flux::kMartinelliZeta;
-          L.phi(i, j, k) = Vec3(flux::martinelli_scaled_radius(li, lj, lk, z),
-                                flux::martinelli_scaled_radius(lj, li, lk, z),
-                                flux::martinelli_scaled_radius(lk, li, lj, z));
+          L.phi(i, j, k) = flux::martinelli_scaled_radii(Vec3(li, lj, lk));
         } else {
           L.phi(i, j, k) = Vec3(li, lj, lk);
         }

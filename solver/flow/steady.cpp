@@ -51,7 +51,9 @@ void SteadySolver::build(const grid::CoGridTopology& topology, Array3<Vec3> node
       std::move(fine),
       spec_.numerics,
       time::MultigridOptions{mg.levels, mg.cycle, mg.pre_sweeps, mg.post_sweeps},
-      time::PseudoTime{spec_.numerics.cfl, {}});
+      time::PseudoTime{
+          spec_.numerics.cfl,
+          spec_.numerics.scheme == SchemeKind::kRoeMuscl ? time::upwind_rk5() : time::Rk5Coeffs{}});
 }
 
 void SteadySolver::set_state(const Array3<Cons>& U) {

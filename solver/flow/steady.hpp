@@ -50,6 +50,11 @@ class SteadySolver {
   // Runs cycles; progress(record) is called after every cycle.
   SteadyOutcome solve(const std::function<void(const CycleRecord&)>& progress = {});
 
+  // One multigrid cycle, and one RK5 step of the finest level alone (benchmarks); each returns
+  // the residual of its first stage.
+  double cycle_once() { return multigrid_->cycle(); }
+  double fine_step_once() { return multigrid_->fine_step(); }
+
   ForceCoefficients forces() const;
   VortexBreakdown breakdown() const;
   const FlowLevel& finest() const { return multigrid_->finest(); }

@@ -103,4 +103,16 @@ inline double martinelli_scaled_radius(double lambda_dir,
                           (std::pow(lambda_other1, zeta) + std::pow(lambda_other2, zeta));
 }
 
+// The three scaled radii (phi_i, phi_j, phi_k) of a cell for zeta = 2/3, from three cube roots
+// instead of six powers: lambda^(1/3) = c, lambda^(2/3) = c^2. Agrees with
+// martinelli_scaled_radius(..., kMartinelliZeta) to round-off (tests/solver/jst_test.cpp).
+inline Vec3 martinelli_scaled_radii(const Vec3& lambda) {
+  const double ci = std::cbrt(lambda[0]);
+  const double cj = std::cbrt(lambda[1]);
+  const double ck = std::cbrt(lambda[2]);
+  return Vec3(lambda[0] + ci * (cj * cj + ck * ck),
+              lambda[1] + cj * (ci * ci + ck * ck),
+              lambda[2] + ck * (ci * ci + cj * cj));
+}
+
 }  // namespace rollsim::flux

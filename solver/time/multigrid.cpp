@@ -62,7 +62,7 @@ void Multigrid::update_coarse_geometry() {
 }
 
 double Multigrid::cycle() {
-  const double residual = rk5_step(levels_.front(), smoothers_.front(), pseudo_time_);
+  const double residual = fine_step();
   if (levels_.size() > 1) {
     restrict_to(1);
     const int visits = options_.cycle == CycleKind::kW ? 2 : 1;
@@ -70,6 +70,10 @@ double Multigrid::cycle() {
     prolong_correction(1);
   }
   return residual;
+}
+
+double Multigrid::fine_step() {
+  return rk5_step(levels_.front(), smoothers_.front(), pseudo_time_);
 }
 
 void Multigrid::visit(int l) {

@@ -36,6 +36,8 @@ class Multigrid {
 
   // One cycle; returns the RMS density residual of the finest level's first RK stage.
   double cycle();
+  // One RK5 step of the finest level without the coarse levels (single-grid cost).
+  double fine_step();
 
   flow::FlowLevel& finest() { return levels_.front(); }
   const flow::FlowLevel& finest() const { return levels_.front(); }

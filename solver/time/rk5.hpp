@@ -20,6 +20,12 @@ struct Rk5Coeffs {
   std::array<double, 5> beta{1.0, 0.0, 0.56, 0.0, 0.44};
 };
 
+// For upwind schemes: the dissipation at every stage, with van Leer, Tai and Thomas's
+// multigrid-optimal 5-stage coefficients (their dissipation is not a separate small term).
+inline Rk5Coeffs upwind_rk5() {
+  return {{0.0695, 0.1602, 0.2898, 0.5060, 1.0}, {1.0, 1.0, 1.0, 1.0, 1.0}};
+}
+
 struct PseudoTime {
   double cfl = 6.0;
   Rk5Coeffs rk;

@@ -231,5 +231,19 @@ TEST(Jst, MartinelliScalingIsMonotoneAndFiniteOnDegenerateCells) {
   EXPECT_EQ(martinelli_scaled_radius(0.0, 0.0, 0.0, z), 0.0);
 }
 
+// The cube-root form used in the solver is the general one at zeta = 2/3.
+TEST(Jst, MartinelliCubeRootFormAgreesWithTheGeneralOne) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> radius(0.0, 50.0);
+  for (int n = 0; n < 200; ++n) {
+    const Vec3 l(radius(rng), radius(rng), n % 10 == 0 ? 0.0 : radius(rng));
+    const Vec3 phi = martinelli_scaled_radii(l);
+    const double z = kMartinelliZeta;
+    EXPECT_NEAR(phi[0], martinelli_scaled_radius(l[0], l[1], l[2], z), 1e-13 * (1 + phi[0]));
+    EXPECT_NEAR(phi[1], martinelli_scaled_radius(l[1], l[0], l[2], z), 1e-13 * (1 + phi[1]));
+    EXPECT_NEAR(phi[2], martinelli_scaled_radius(l[2], l[0], l[1], z), 1e-13 * (1 + phi[2]));
+  }
+}
+
 }  // namespace
 }  // namespace rollsim::flux

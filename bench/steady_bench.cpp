@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+// The steady solver's cost on the study's grid (72 x 129 x 33 points, 290,816 cells) from the
+// free stream at phi = 0: microseconds per cell per W cycle (3 levels) and per fine-grid RK5
+// step, for both schemes and 1 and 2 threads, and the resident memory of the solver per cell.
+// Arguments: scheme (0 jst, 1 roe-muscl), threads.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <memory>
+
+#include "flow/steady.hpp"
+#include "time/rk5.hpp"
+
+namespace rollsim::flow {
+namespace {
+
+constexpr double kCells = 290816.0;  // 71 x 128 x 32
+
+CaseSpec paper_case(int scheme) {
+  CaseSpec spec;
+  spec.grid.preset = "paper";
+  spec.numerics.scheme = scheme == 0 ? SchemeKind::kJst : SchemeKind::kRoeMuscl;
+  return spec;
+}
+
+double resident_megabytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+// Every benchmark shares one solver per scheme, built on first use; a few cycles first, so the
+// figures are of a developing flow rather than of the uniform start.
+SteadySolver& solver(int scheme) {
+  static std::unique_ptr<SteadySolver> solvers[2];
+  if (!solvers[scheme]) {
+    const double before = resident_megabytes();
+    CaseSpec spec = paper_case(scheme);
+    spec.steady.max_cycles = 3;
+    solvers[scheme] = std::make_unique<SteadySolver>(spec);
+    solvers[scheme]->solve();
+    std::printf("solver memory (%s): %.0f MB peak resident growth, %.0f bytes per cell\n",
+                scheme == 0 ? "jst" : "roe-muscl",
+                resident_megabytes() - before,
+                (resident_megabytes() - before) * 1024.0 * 1024.0 / kCells);
+  }
+  return *solvers[scheme];
+}
+
+// Microseconds per cell per iteration, measured around the timed loop (wall clock).
+template <class Step>
+void time_per_cell(benchmark::State& state, Step&& step) {
+  const auto start = std::chrono::steady_clock::now();
+  for (auto _ : state) benchmark::DoNotOptimize(step());
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  state.counters["us_per_cell"] =
+      seconds * 1e6 / (static_cast<double>(state.iterations()) * kCells);
+}
+
+void BM_PaperWCycle(benchmark::State& state) {
+  const int scheme = static_cast<int>(state.range(0));
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  SteadySolver& s = solver(scheme);
+  time_per_cell(state, [&] { return s.cycle_once(); });
+  state.counters["levels"] = s.levels();
+}
+BENCHMARK(BM_PaperWCycle)
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->ArgNames({"scheme", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(4)
+    ->UseRealTime();
+
+void BM_PaperRk5Step(benchmark::State& state) {
+  const int scheme = static_cast<int>(state.range(0));
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  SteadySolver& s = solver(scheme);
+  time_per_cell(state, [&] { return s.fine_step_once(); });
+}
+BENCHMARK(BM_PaperRk5Step)
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->ArgNames({"scheme", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(4)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace rollsim::flow
+
+BENCHMARK_MAIN();
