@@ -4,12 +4,13 @@
 // it, the wing with the sting fairing it carries; the sting behind the trailing edge belongs to
 // the support (it runs on to the outflow boundary here, and the pressure on that long slender
 // body would otherwise enter C_L and dominate C_m). Pressure on a body of revolution about x
-// has no rolling moment, so C_l does not depend on where the sting is cut. Reported: coefficients of the force in body axes (C_X, C_Y, C_Z) and wind axes (C_D
-// along the free stream, C_L perpendicular to it in the vertical plane, C_Y sideways), and of
-// the moment about the body axes (C_l, C_m, C_n), all with q_inf S_ref (and l_ref). The port
-// (y < 0) and starboard (y > 0) halves, each with its half of the sting, are also reported
-// apart. The pressure is p - p_inf, so the open sting end at the outflow adds nothing, and the
-// surface pressure is the same wall pressure the residual uses.
+// has no rolling moment, so C_l does not depend on where the sting is cut. Reported: coefficients
+// of the force in body axes (C_X, C_Y, C_Z) and wind axes (C_D along the free stream, C_L
+// perpendicular to it in the vertical plane, C_Y sideways), and of the moment about the body axes
+// (C_l, C_m, C_n), all with q_inf S_ref (and l_ref). The port (y < 0) and starboard (y > 0) halves,
+// each with its half of the sting, are also reported apart. The pressure is p - p_inf, so the open
+// end where the sting is cut adds nothing, and the surface pressure is the same wall pressure the
+// residual uses.
 #pragma once
 
 #include "bc/boundaries.hpp"
