@@ -3,6 +3,8 @@
 add_library(rollsim_numerics
   bc/boundaries.cpp
   case/case.cpp
+  dynamics/roll.cpp
+  dynamics/schedule.cpp
   flow/breakdown.cpp
   flow/flow_level.cpp
   flow/forces.cpp

@@ -5,6 +5,7 @@ add_executable(rollsim_solver_tests
   solver/body_test.cpp
   solver/c_o_grid_test.cpp
   solver/deformation_test.cpp
+  solver/dynamics_test.cpp
   solver/flow_test.cpp
   solver/flow_verification_test.cpp
   solver/grid_io_test.cpp
