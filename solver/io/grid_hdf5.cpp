@@ -119,11 +119,7 @@ void write_grid_hdf5(const std::string& path, const GridFile& file) {
 
 GridFile read_grid_hdf5(const std::string& path) {
   const Hdf5File f = Hdf5File::open_read_only(path);
-  const long version = f.read_long_attribute("/", "layout_version");
-  if (version != kGridLayoutVersion) {
-    throw std::runtime_error(path + ": grid layout_version " + std::to_string(version) +
-                             " is not the supported " + std::to_string(kGridLayoutVersion));
-  }
+  f.require_layout_version("grid", kGridLayoutVersion);
   GridFile file;
   grid::CoGrid& g = file.grid;
   for (const IntField& field : kIntFields) {

@@ -232,4 +232,12 @@ void Hdf5File::flush() {
   if (H5Fflush(id(), H5F_SCOPE_GLOBAL) < 0) fail("cannot flush");
 }
 
+void Hdf5File::require_layout_version(const std::string& kind, long supported) const {
+  const long version = read_long_attribute("/", "layout_version");
+  if (version != supported) {
+    throw std::runtime_error(path_ + ": " + kind + " layout_version " + std::to_string(version) +
+                             " is not the supported " + std::to_string(supported));
+  }
+}
+
 }  // namespace rollsim::io

@@ -62,6 +62,10 @@ class Hdf5File {
 
   void flush();
 
+  // Throws std::runtime_error naming the file unless the root's layout_version attribute is
+  // `supported` ("<path>: <kind> layout_version 2 is not the supported 1").
+  void require_layout_version(const std::string& kind, long supported) const;
+
  private:
   Hdf5File(std::string path, Hdf5Handle file) : path_(std::move(path)), file_(std::move(file)) {}
   [[noreturn]] void fail(const std::string& what) const;

@@ -38,11 +38,7 @@ void write_solution_hdf5(const std::string& path, const SolutionFile& s) {
 
 SolutionFile read_solution_hdf5(const std::string& path) {
   const Hdf5File f = Hdf5File::open_read_only(path);
-  const long version = f.read_long_attribute("/", "layout_version");
-  if (version != kSolutionLayoutVersion) {
-    throw std::runtime_error(path + ": solution layout_version " + std::to_string(version) +
-                             " is not the supported " + std::to_string(kSolutionLayoutVersion));
-  }
+  f.require_layout_version("solution", kSolutionLayoutVersion);
   SolutionFile s;
   s.case_json = f.read_string_attribute("/", "case");
   s.case_fingerprint = f.read_string_attribute("/", "case_fingerprint");

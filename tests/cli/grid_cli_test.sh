@@ -3,20 +3,7 @@
 # `rollsim grid` end to end, checked with tools that are not rollsim: python3's json module,
 # h5dump and h5py. Usage: grid_cli_test.sh ROLLSIM_BINARY SCRATCH_DIRECTORY
 set -euo pipefail
-
-if [ $# -ne 2 ]; then
-  echo "usage: $0 ROLLSIM_BINARY SCRATCH_DIRECTORY" >&2
-  exit 2
-fi
-rollsim=$1
-dir=$2
-
-fail() {
-  echo "grid cli: FAIL: $*" >&2
-  exit 1
-}
-
-mkdir -p "$dir"
+source "$(dirname "$0")/cli_common.sh" grid "$@"
 # Only what this script writes is removed, so that a stale file cannot pass a check.
 rm -f "$dir/g.h5" "$dir/g.xyz" "$dir/bad.h5" "$dir/stdout" "$dir/stderr" "$dir/h5dump.txt"
 rm -f "$dir/vtk/grid_volume.vtk" "$dir/vtk/grid_surface.vtk"

@@ -4,20 +4,7 @@
 # the result line, the files, a restart from the written solution and the refusal of a bad
 # flag. Usage: steady_cli_test.sh ROLLSIM_BINARY SCRATCH_DIRECTORY
 set -euo pipefail
-
-if [ $# -ne 2 ]; then
-  echo "usage: $0 ROLLSIM_BINARY SCRATCH_DIRECTORY" >&2
-  exit 2
-fi
-rollsim=$1
-dir=$2
-
-fail() {
-  echo "steady cli: FAIL: $*" >&2
-  exit 1
-}
-
-mkdir -p "$dir"
+source "$(dirname "$0")/cli_common.sh" steady "$@"
 rm -rf "$dir/out" "$dir/restart" "$dir/stdout" "$dir/stderr" "$dir/case.json" "$dir/case2.json"
 
 # 1. A case file with flags on top; the last line of stdout is the JSON result.
