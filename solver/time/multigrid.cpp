@@ -63,12 +63,7 @@ void Multigrid::update_coarse_geometry() {
 
 double Multigrid::cycle() {
   const double residual = fine_step();
-  if (levels_.size() > 1) {
-    restrict_to(1);
-    const int visits = options_.cycle == CycleKind::kW ? 2 : 1;
-    for (int v = 0; v < visits; ++v) visit(1);
-    prolong_correction(1);
-  }
+  if (levels() > 1) correct_from(1);
   return residual;
 }
 
@@ -76,14 +71,18 @@ double Multigrid::fine_step() {
   return rk5_step(levels_.front(), smoothers_.front(), pseudo_time_);
 }
 
+void Multigrid::correct_from(int coarse) {
+  restrict_to(coarse);
+  const int visits = options_.cycle == CycleKind::kW ? 2 : 1;
+  for (int v = 0; v < visits; ++v) visit(coarse);
+  prolong_correction(coarse);
+}
+
 void Multigrid::visit(int l) {
   flow::FlowLevel& L = levels_[l];
   for (int s = 0; s < options_.pre_sweeps; ++s) rk5_step(L, smoothers_[l], pseudo_time_);
   if (l + 1 < levels()) {
-    restrict_to(l + 1);
-    const int visits = options_.cycle == CycleKind::kW ? 2 : 1;
-    for (int v = 0; v < visits; ++v) visit(l + 1);
-    prolong_correction(l + 1);
+    correct_from(l + 1);
     for (int s = 0; s < options_.post_sweeps; ++s) rk5_step(L, smoothers_[l], pseudo_time_);
   }
 }

@@ -49,6 +49,9 @@ class Multigrid {
 
  private:
   void visit(int l);
+  // The coarse-grid correction of level coarse - 1: restrict, visit once (V) or twice (W), and
+  // interpolate the correction back.
+  void correct_from(int coarse);
   void restrict_to(int coarse);
   void prolong_correction(int coarse);
 
