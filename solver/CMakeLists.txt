@@ -9,16 +9,19 @@ add_library(rollsim_numerics
   flow/flow_level.cpp
   flow/forces.cpp
   flow/residual.cpp
+  flow/simulation.cpp
   flow/steady.cpp
   grid/block.cpp
   grid/coarsening.cpp
   grid/body.cpp
   grid/c_o_grid.cpp
   grid/deformation.cpp
+  grid/grid_motion.cpp
   grid/grid_spec.cpp
   grid/metrics.cpp
   grid/quality.cpp
   grid/stretching.cpp
+  time/dual_time.cpp
   time/multigrid.cpp
   time/residual_smoothing.cpp
   time/rk5.cpp
@@ -31,8 +34,10 @@ target_link_libraries(rollsim_numerics
 add_library(rollsim_io
   case/case_json.cpp
   io/atomic_file.cpp
+  io/checkpoint.cpp
   io/grid_hdf5.cpp
   io/hdf5_file.cpp
+  io/history_file.cpp
   io/plot3d.cpp
   io/solution_hdf5.cpp
   io/vtk_writer.cpp
@@ -41,6 +46,14 @@ target_include_directories(rollsim_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_
 target_link_libraries(rollsim_io
   PUBLIC rollsim_numerics ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json
   PRIVATE rollsim_warnings)
+# Named in every checkpoint's `build` attribute.
+target_compile_definitions(rollsim_io PRIVATE ROLLSIM_VERSION="${PROJECT_VERSION}")
 
-add_executable(rollsim app/main.cpp app/grid_command.cpp app/steady_command.cpp)
+add_executable(rollsim
+  app/case_file.cpp
+  app/grid_command.cpp
+  app/main.cpp
+  app/run_command.cpp
+  app/steady_command.cpp
+)
 target_link_libraries(rollsim PRIVATE rollsim_io CLI11::CLI11 rollsim_warnings)

@@ -4,7 +4,9 @@ include(GoogleTest)
 add_executable(rollsim_solver_tests
   solver/body_test.cpp
   solver/c_o_grid_test.cpp
+  solver/checkpoint_test.cpp
   solver/deformation_test.cpp
+  solver/dual_time_test.cpp
   solver/dynamics_test.cpp
   solver/flow_test.cpp
   solver/flow_verification_test.cpp
@@ -21,6 +23,16 @@ target_link_libraries(rollsim_solver_tests PRIVATE rollsim_io GTest::gtest_main 
 gtest_discover_tests(rollsim_solver_tests
   EXTRA_ARGS --gtest_shuffle
   PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2"
+  DISCOVERY_TIMEOUT 60)
+
+# Coupled runs on the tiny grid, one thread each: OpenMP's barriers cost more than the work
+# on so small a grid, and the thread-count independence is tested on the residual itself.
+add_executable(rollsim_simulation_tests solver/simulation_test.cpp)
+target_link_libraries(rollsim_simulation_tests PRIVATE rollsim_numerics GTest::gtest_main
+                      rollsim_warnings)
+gtest_discover_tests(rollsim_simulation_tests
+  TEST_PREFIX "simulation."
+  PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
   DISCOVERY_TIMEOUT 60)
 
 add_executable(rollsim_case_tests solver/case_test.cpp)

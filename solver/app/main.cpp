@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "app/grid_command.hpp"
+#include "app/run_command.hpp"
 #include "app/steady_command.hpp"
 
 int main(int argc, char** argv) {
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   rollsim::app::add_grid_command(app);
   rollsim::app::add_steady_command(app);
+  rollsim::app::add_run_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,9 +12,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <string>
 
+#include "app/case_file.hpp"
 #include "case/case_json.hpp"
 #include "flow/steady.hpp"
 #include "io/grid_hdf5.hpp"
@@ -39,14 +39,7 @@ struct SteadyOptions {
 // The case file (or the defaults), with the flags applied through the same parser, so a flag's
 // value is checked like the file's and named by its case path.
 CaseSpec resolve_case(const SteadyOptions& o) {
-  nlohmann::json j = to_json(CaseSpec{});
-  if (!o.case_file.empty()) {
-    std::ifstream in(o.case_file);
-    if (!in) throw std::runtime_error(o.case_file + ": cannot read the case file");
-    std::stringstream text;
-    text << in.rdbuf();
-    j = to_json(parse_case_text(text.str()));
-  }
+  nlohmann::json j = read_case_json(o.case_file);
   if (o.preset) set_path(j, "grid.preset", *o.preset);
   if (o.phi_deg) set_path(j, "steady.phi_deg", *o.phi_deg);
   if (o.delta_deg) set_path(j, "steady.delta_deg", *o.delta_deg);

@@ -343,11 +343,13 @@ CaseSpec parse_case_text(std::string_view text) {
 
 nlohmann::json to_json(const CaseSpec& spec) { return encode(spec); }
 
-std::string case_fingerprint(const CaseSpec& spec) {
+namespace {
+
+std::string fnv1a_hex(const std::string& text) {
   constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
   constexpr std::uint64_t kFnvPrime = 1099511628211ull;
   std::uint64_t hash = kFnvOffset;
-  for (const unsigned char c : to_json(spec).dump()) {
+  for (const unsigned char c : text) {
     hash ^= c;
     hash *= kFnvPrime;
   }
@@ -355,6 +357,18 @@ std::string case_fingerprint(const CaseSpec& spec) {
   std::string digest(16, '0');
   for (int n = 15; n >= 0; --n, hash >>= 4) digest[n] = kHex[hash & 0xf];
   return digest;
+}
+
+}  // namespace
+
+std::string case_fingerprint(const CaseSpec& spec) { return fnv1a_hex(to_json(spec).dump()); }
+
+std::string run_fingerprint(const CaseSpec& spec) {
+  nlohmann::json j = to_json(spec);
+  j.erase("name");
+  j.erase("output");
+  j["time"].erase("tau_end");
+  return fnv1a_hex(j.dump());
 }
 
 nlohmann::json get_path(const nlohmann::json& j, std::string_view dotted) {

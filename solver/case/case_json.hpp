@@ -27,6 +27,11 @@ nlohmann::json to_json(const CaseSpec& spec);
 // stable because that dump has sorted keys and shortest round-trip numbers.
 std::string case_fingerprint(const CaseSpec& spec);
 
+// The fingerprint of what decides a run's history: the case without its name, its output
+// settings and time.tau_end (a run may be extended, or its checkpoints made more often, and
+// still continue the same history). A checkpoint resumes only a case with the same one.
+std::string run_fingerprint(const CaseSpec& spec);
+
 // The value at a dotted object path ("numerics.dissipation.vis4"); throws std::invalid_argument
 // naming the path if a key on it does not exist.
 nlohmann::json get_path(const nlohmann::json& j, std::string_view dotted);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "flow/flow_level.hpp"
 
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace rollsim::flow {
@@ -26,8 +28,35 @@ FlowLevel make_flow_level(grid::Block block,
                   Array3<Cons>(ni, nj, nk, Cons()),
                   Array3<Cons>(ni, nj, nk, Cons()),
                   Array3<Vec3>(ni, nj, nk, Vec3::Zero()),
-                  Array3<double>(ni, nj, nk, 0.0)};
+                  Array3<double>(ni, nj, nk, 0.0),
+                  0.0,
+                  Array3<Cons>()};
   return level;
+}
+
+Array3<Cons> interior_state(const FlowLevel& L) {
+  Array3<Cons> U(L.block.ci(), L.block.cj(), L.block.ck(), Cons());
+#pragma omp parallel for
+  for (int k = 0; k < U.nk(); ++k) {
+    for (int j = 0; j < U.nj(); ++j) {
+      for (int i = 0; i < U.ni(); ++i) U(i, j, k) = L.U(i, j, k);
+    }
+  }
+  return U;
+}
+
+void set_interior_state(FlowLevel& L, const Array3<Cons>& U, const char* what) {
+  if (U.ni() != L.block.ci() || U.nj() != L.block.cj() || U.nk() != L.block.ck()) {
+    throw std::invalid_argument(std::string(what) +
+                                ": the solution's cells do not match the grid's");
+  }
+#pragma omp parallel for
+  for (int k = 0; k < U.nk(); ++k) {
+    for (int j = 0; j < U.nj(); ++j) {
+      for (int i = 0; i < U.ni(); ++i) L.U(i, j, k) = U(i, j, k);
+    }
+  }
+  bc::update_primitives_and_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);
 }
 
 }  // namespace rollsim::flow

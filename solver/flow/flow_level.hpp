@@ -3,6 +3,9 @@
 // kinds, the scheme, the conservative state U and primitive W (both with ghost cells), and the
 // per-cell arrays of the pseudo-time step. R(U) is the net outward flux of each cell, so the
 // semi-discrete equations read V dU/dt + R(U) = 0, R = Q - D (+ the multigrid forcing P).
+// In dual time the pseudo-time steps drive the unsteady residual
+// R*(U) = R(U) + physical_rate V U + physical_source to zero: the backward difference of V U in
+// physical time, its part at the new level (c_new V U / dtau) separated from the known levels.
 #pragma once
 
 #include "bc/boundaries.hpp"
@@ -29,6 +32,9 @@ struct FlowLevel {
   Array3<Cons> forcing;  // multigrid forcing P (zero on the finest level)
   Array3<Vec3> phi;      // scaled spectral radii (i, j, k) of each cell, for the dissipation
   Array3<double> dt_over_volume;  // local pseudo time step / V
+
+  double physical_rate = 0.0;    // c_new / dtau of the backward difference; 0: steady
+  Array3<Cons> physical_source;  // the known levels' part; empty on coarse levels and steady
 };
 
 // A level on this block with U = free stream everywhere.
@@ -37,5 +43,10 @@ FlowLevel make_flow_level(grid::Block block,
                           const flux::Scheme& scheme,
                           const Gas& gas,
                           const Prim& free_stream);
+
+// The interior cells of U; and U's interior set from `cells` (same dimensions, else
+// std::invalid_argument naming `what`) with W and the ghosts refreshed.
+Array3<Cons> interior_state(const FlowLevel& level);
+void set_interior_state(FlowLevel& level, const Array3<Cons>& cells, const char* what);
 
 }  // namespace rollsim::flow

@@ -2,6 +2,7 @@
 #include "flow/forces.hpp"
 
 #include "flow/free_stream.hpp"
+#include "grid/grid_motion.hpp"
 
 namespace rollsim::flow {
 
@@ -11,7 +12,9 @@ ForceCoefficients integrate_forces(const grid::Block& b,
                                    double p_inf,
                                    double alpha_deg,
                                    double phi_deg,
-                                   const ForceReferences& refs) {
+                                   const ForceReferences& refs,
+                                   double grid_roll_deg) {
+  const double unroll = -radians(grid_roll_deg);
   // Sums in a fixed order (serial), so the figures do not depend on the thread count.
   Vec3 force[2] = {Vec3::Zero(), Vec3::Zero()};  // port, starboard
   Vec3 moment[2] = {Vec3::Zero(), Vec3::Zero()};
@@ -20,8 +23,8 @@ ForceCoefficients integrate_forces(const grid::Block& b,
       if (!bc::is_wall_face(b, bc, i, j)) continue;
       const Vec3& S = b.metrics.face_k(i, j, 0);  // points from the body into the flow
       const double p = bc::wall_pressure(W(i, j, 0), W(i, j, 1)) - p_inf;
-      const Vec3 f = -p * S;
-      const Vec3 x = b.k_face_centre(i, j, 0);
+      const Vec3 f = grid::roll_about_x(-p * S, unroll);
+      const Vec3 x = grid::roll_about_x(b.k_face_centre(i, j, 0), unroll);
       const int side = x.y() < 0.0 ? 0 : 1;
       force[side] += f;
       moment[side] += x.cross(f);

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "bc/boundaries.hpp"
+#include "case/case.hpp"
 #include "core/field.hpp"
 #include "core/state.hpp"
 #include "grid/block.hpp"
@@ -24,6 +25,11 @@ struct ForceReferences {
   double s_ref = 0.46;  // reference area [c_r^2] (testcase.md: 0.46 m^2 on a 1 m root chord)
   double l_ref = 1.0;   // reference length of every moment [c_r]
 };
+
+// The case's references (testcase.md) in root chords: S_ref / l_ref^2, and l_ref.
+inline ForceReferences force_references(const MotionSettings& motion) {
+  return {motion.s_ref / (motion.l_ref * motion.l_ref), 1.0};
+}
 
 struct HalfWing {
   double CL = 0.0;  // lift of the half (wind axes)
@@ -45,14 +51,17 @@ struct ForceCoefficients {
 };
 
 // The wall pressure of every k = 0 face (NaN-free; 0 on faces that are not walls) is the
-// one of bc::wall_pressure; alpha and phi set the wind axes.
+// one of bc::wall_pressure; alpha and phi set the wind axes. A grid in body axes has
+// grid_roll_deg 0; a grid rolled by phi in the wind frame (a free-to-roll run) has
+// grid_roll_deg = phi, and its vectors are turned back into body axes.
 ForceCoefficients integrate_forces(const grid::Block& block,
                                    const bc::BlockBoundaries& bc,
                                    const Field<Prim>& W,
                                    double p_inf,
                                    double alpha_deg,
                                    double phi_deg,
-                                   const ForceReferences& refs);
+                                   const ForceReferences& refs,
+                                   double grid_roll_deg = 0.0);
 
 // C_p = (p_w - p_inf) / q_inf of each k = 0 face (i, j); on wake-cut faces the mean of the two
 // cells beside the cut.

@@ -46,50 +46,24 @@ void SteadySolver::build(const grid::CoGridTopology& topology, Array3<Vec3> node
                                    flux::make_scheme(spec_.numerics, 0),
                                    gas,
                                    free_stream);
-  const MultigridSettings& mg = spec_.numerics.multigrid;
-  multigrid_ = std::make_unique<time::Multigrid>(
-      std::move(fine),
-      spec_.numerics,
-      time::MultigridOptions{mg.levels, mg.cycle, mg.pre_sweeps, mg.post_sweeps},
-      time::PseudoTime{
-          spec_.numerics.cfl,
-          spec_.numerics.scheme == SchemeKind::kRoeMuscl ? time::upwind_rk5() : time::Rk5Coeffs{}});
+  multigrid_ = time::make_multigrid(std::move(fine), spec_.numerics);
 }
 
 void SteadySolver::set_state(const Array3<Cons>& U) {
-  FlowLevel& L = multigrid_->finest();
-  if (U.ni() != L.block.ci() || U.nj() != L.block.cj() || U.nk() != L.block.ck()) {
-    throw std::invalid_argument("steady.restart: the solution's cells do not match the grid's");
-  }
-  for (int k = 0; k < U.nk(); ++k) {
-    for (int j = 0; j < U.nj(); ++j) {
-      for (int i = 0; i < U.ni(); ++i) L.U(i, j, k) = U(i, j, k);
-    }
-  }
-  bc::update_primitives_and_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);
+  set_interior_state(multigrid_->finest(), U, "steady.restart");
 }
 
-Array3<Cons> SteadySolver::state() const {
-  const FlowLevel& L = multigrid_->finest();
-  Array3<Cons> U(L.block.ci(), L.block.cj(), L.block.ck(), Cons());
-  for (int k = 0; k < U.nk(); ++k) {
-    for (int j = 0; j < U.nj(); ++j) {
-      for (int i = 0; i < U.ni(); ++i) U(i, j, k) = L.U(i, j, k);
-    }
-  }
-  return U;
-}
+Array3<Cons> SteadySolver::state() const { return interior_state(multigrid_->finest()); }
 
 ForceCoefficients SteadySolver::forces() const {
   const FlowLevel& L = multigrid_->finest();
-  return integrate_forces(
-      L.block,
-      L.bc,
-      L.W,
-      L.free_stream.p(),
-      spec_.flow.alpha_deg,
-      spec_.steady.phi_deg,
-      ForceReferences{spec_.motion.s_ref / (spec_.motion.l_ref * spec_.motion.l_ref), 1.0});
+  return integrate_forces(L.block,
+                          L.bc,
+                          L.W,
+                          L.free_stream.p(),
+                          spec_.flow.alpha_deg,
+                          spec_.steady.phi_deg,
+                          force_references(spec_.motion));
 }
 
 VortexBreakdown SteadySolver::breakdown() const {

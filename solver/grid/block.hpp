@@ -11,20 +11,11 @@
 
 namespace rollsim::grid {
 
-// x_t . S of every face, in the layout of Metrics' face arrays; all empty for a fixed grid.
-struct FaceSpeeds {
-  Array3<double> i;
-  Array3<double> j;
-  Array3<double> k;
-
-  bool empty() const { return i.size() == 0; }
-};
-
 struct Block {
   CoGridTopology topology;
   Array3<Vec3> nodes;
   Metrics metrics;
-  FaceSpeeds face_speed;
+  FaceScalars face_speed;  // x_t . S of every face; empty for a fixed grid
 
   // Cells in each direction.
   int ci() const { return nodes.ni() - 1; }

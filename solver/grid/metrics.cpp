@@ -35,7 +35,44 @@ double flux_of_position(const Quad& f, const Vec3& origin) {
   return (face_centre(f.a, f.b, f.c, f.d) - origin).dot(vector_of(f));
 }
 
+// The hexahedron between a face's old and new positions: its outward surface is the new face,
+// the old face reversed and the four quads the edges sweep (edge p-q as p, q, q', p').
+double swept_volume(const Quad& from, const Quad& to) {
+  const Vec3& o = from.a;
+  const double sides = flux_of_position({from.a, from.b, to.b, to.a}, o) +
+                       flux_of_position({from.b, from.c, to.c, to.b}, o) +
+                       flux_of_position({from.c, from.d, to.d, to.c}, o) +
+                       flux_of_position({from.d, from.a, to.a, to.d}, o);
+  return (flux_of_position(to, o) - flux_of_position(from, o) + sides) / 3.0;
+}
+
 }  // namespace
+
+FaceScalars swept_volumes(const Array3<Vec3>& from, const Array3<Vec3>& to) {
+  const int ni = from.ni();
+  const int nj = from.nj();
+  const int nk = from.nk();
+  FaceScalars v{Array3<double>(ni, nj - 1, nk - 1, 0.0),
+                Array3<double>(ni - 1, nj, nk - 1, 0.0),
+                Array3<double>(ni - 1, nj - 1, nk, 0.0)};
+#pragma omp parallel for
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < nj; ++j) {
+      for (int i = 0; i < ni; ++i) {
+        if (j < nj - 1 && k < nk - 1) {
+          v.i(i, j, k) = swept_volume(i_face(from, i, j, k), i_face(to, i, j, k));
+        }
+        if (i < ni - 1 && k < nk - 1) {
+          v.j(i, j, k) = swept_volume(j_face(from, i, j, k), j_face(to, i, j, k));
+        }
+        if (i < ni - 1 && j < nj - 1) {
+          v.k(i, j, k) = swept_volume(k_face(from, i, j, k), k_face(to, i, j, k));
+        }
+      }
+    }
+  }
+  return v;
+}
 
 Metrics compute_metrics(const Array3<Vec3>& x) {
   const int ni = x.ni();

@@ -22,6 +22,8 @@ void fsync_path(const std::string& path, int flags) {
 
 }  // namespace
 
+void fsync_directory(const std::string& dir) { fsync_path(dir, O_RDONLY | O_DIRECTORY); }
+
 void write_atomically(const std::string& path,
                       const std::function<void(const std::string&)>& write) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
@@ -40,7 +42,7 @@ void write_atomically(const std::string& path,
     throw std::runtime_error(path + ": cannot rename temporary file into place");
   }
   std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  fsync_path(dir.empty() ? "." : dir.string(), O_RDONLY | O_DIRECTORY);
+  fsync_directory(dir.empty() ? "." : dir.string());
 }
 
 }  // namespace rollsim::io

@@ -12,4 +12,7 @@ namespace rollsim::io {
 void write_atomically(const std::string& path,
                       const std::function<void(const std::string& temporary_path)>& write);
 
+// fsyncs a directory, so that the entries just made in it survive a crash.
+void fsync_directory(const std::string& dir);
+
 }  // namespace rollsim::io

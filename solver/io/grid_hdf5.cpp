@@ -5,7 +5,6 @@
 #include <vector>
 
 #include "grid/metrics.hpp"
-#include "io/atomic_file.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace rollsim::io {
@@ -89,10 +88,7 @@ void write_grid_hdf5(const std::string& path, const GridFile& file) {
   const grid::CoGrid& g = file.grid;
   const Array3<Vec3>& x = g.nodes;
   const grid::Metrics metrics = grid::compute_metrics(x);
-  write_atomically(path, [&](const std::string& tmp) {
-    Hdf5File f = Hdf5File::create(tmp);
-    f.write_attribute("/", "layout_version", kGridLayoutVersion);
-    f.write_attribute("/", "kind", std::string("rollsim C-O grid"));
+  write_hdf5_atomically(path, kGridLayoutVersion, "rollsim C-O grid", [&](Hdf5File& f) {
     f.create_group(kGrid);
     f.create_group(kSpec);
     f.create_group(kElevon);
@@ -113,7 +109,6 @@ void write_grid_hdf5(const std::string& path, const GridFile& file) {
     f.write_dataset("/grid/level_tau", {g.level_tau.size()}, g.level_tau.data());
     const Array3<double>& v = metrics.volume;
     f.write_dataset("/grid/cell_volume", shape_kji(v.ni(), v.nj(), v.nk()), v.data());
-    f.flush();
   });
 }
 

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Thin RAII wrappers over the HDF5 C API, with errors turned into exceptions that name the file
 // and the object. Only what rollsim's files need: groups, scalar and string attributes, and
-// chunked float64/int datasets with the Fletcher32 checksum filter.
+// chunked float64 and int64 datasets with the Fletcher32 checksum filter.
 #pragma once
 
 #include <hdf5.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -54,11 +55,15 @@ class Hdf5File {
   std::vector<long> read_long_array_attribute(const std::string& object,
                                               const std::string& name) const;
 
-  // Row-major dataset of the given shape; chunked, Fletcher32-checked.
+  // Row-major dataset of the given shape, float64 or int64; chunked, Fletcher32-checked (a
+  // dataset with no elements is stored without chunks). Reading checks the stored type's class,
+  // so an integer is never read from a float dataset or the reverse.
   void write_dataset(const std::string& name,
                      const std::vector<hsize_t>& shape,
                      const double* data);
+  void write_dataset(const std::string& name, const std::vector<hsize_t>& shape, const long* data);
   std::vector<double> read_dataset(const std::string& name, std::vector<hsize_t>& shape) const;
+  std::vector<long> read_long_dataset(const std::string& name, std::vector<hsize_t>& shape) const;
 
   void flush();
 
@@ -73,5 +78,12 @@ class Hdf5File {
   std::string path_;
   Hdf5Handle file_;
 };
+
+// A rollsim file written atomically (write_atomically): the root's layout_version and kind, then
+// what `write` adds, flushed before the file is closed and renamed into place.
+void write_hdf5_atomically(const std::string& path,
+                           long layout_version,
+                           const std::string& kind,
+                           const std::function<void(Hdf5File& file)>& write);
 
 }  // namespace rollsim::io

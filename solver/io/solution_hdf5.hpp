@@ -15,6 +15,7 @@
 #include "core/array3.hpp"
 #include "core/state.hpp"
 #include "core/vec3.hpp"
+#include "io/hdf5_file.hpp"
 
 namespace rollsim::io {
 
@@ -34,5 +35,11 @@ void write_solution_hdf5(const std::string& path, const SolutionFile& file);
 
 // Throws std::runtime_error naming the file and the missing or inconsistent item.
 SolutionFile read_solution_hdf5(const std::string& path);
+
+// Cell states as one float64 dataset [nk][nj][ni][5] (rho, rho u, rho v, rho w, rho E; named by
+// its `variables` attribute), shared by every rollsim file that carries a flow state. Reading
+// checks the rank and the five variables; any dimension may be zero (an empty state).
+void write_cons_dataset(Hdf5File& file, const std::string& name, const Array3<Cons>& U);
+Array3<Cons> read_cons_dataset(const Hdf5File& file, const std::string& name);
 
 }  // namespace rollsim::io

@@ -22,6 +22,46 @@ bool admissible(const Cons& u, const Gas& gas) {
   return u.rho() > 0.0 && to_prim(u, gas).p() > 0.0;
 }
 
+// Coarse face (node plane P, cell column a, b) is the fine faces of plane plan(P) over the fine
+// cells of columns a, b; a face-additive quantity (x_t . S) is their sum.
+grid::FaceScalars coarse_face_sums(const grid::FaceScalars& fine, const grid::Coarsening& plan) {
+  const auto& I = plan.i.nodes;
+  const auto& J = plan.j.nodes;
+  const auto& K = plan.k.nodes;
+  const int ni = static_cast<int>(I.size());
+  const int nj = static_cast<int>(J.size());
+  const int nk = static_cast<int>(K.size());
+  grid::FaceScalars c{Array3<double>(ni, nj - 1, nk - 1, 0.0),
+                      Array3<double>(ni - 1, nj, nk - 1, 0.0),
+                      Array3<double>(ni - 1, nj - 1, nk, 0.0)};
+  const auto sum = [](const Array3<double>& f, int i0, int i1, int j0, int j1, int k0, int k1) {
+    double s = 0.0;
+    for (int k = k0; k < k1; ++k) {
+      for (int j = j0; j < j1; ++j) {
+        for (int i = i0; i < i1; ++i) s += f(i, j, k);
+      }
+    }
+    return s;
+  };
+#pragma omp parallel for
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < nj; ++j) {
+      for (int i = 0; i < ni; ++i) {
+        if (j < nj - 1 && k < nk - 1) {
+          c.i(i, j, k) = sum(fine.i, I[i], I[i] + 1, J[j], J[j + 1], K[k], K[k + 1]);
+        }
+        if (i < ni - 1 && k < nk - 1) {
+          c.j(i, j, k) = sum(fine.j, I[i], I[i + 1], J[j], J[j] + 1, K[k], K[k + 1]);
+        }
+        if (i < ni - 1 && j < nj - 1) {
+          c.k(i, j, k) = sum(fine.k, I[i], I[i + 1], J[j], J[j + 1], K[k], K[k] + 1);
+        }
+      }
+    }
+  }
+  return c;
+}
+
 }  // namespace
 
 Multigrid::Multigrid(flow::FlowLevel fine,
@@ -55,10 +95,26 @@ Multigrid::Multigrid(flow::FlowLevel fine,
 
 void Multigrid::update_coarse_geometry() {
   for (std::size_t l = 1; l < levels_.size(); ++l) {
-    const flow::FlowLevel& f = levels_[l - 1];
-    flow::FlowLevel& c = levels_[l];
-    c.block = grid::make_block(c.block.topology, grid::coarse_nodes(f.block.nodes, plans_[l - 1]));
+    const grid::Block& f = levels_[l - 1].block;
+    grid::Block& c = levels_[l].block;
+    const grid::Coarsening& plan = plans_[l - 1];
+    c = grid::make_block(c.topology, grid::coarse_nodes(f.nodes, plan));
+    if (!f.face_speed.empty()) c.face_speed = coarse_face_sums(f.face_speed, plan);
   }
+}
+
+std::unique_ptr<Multigrid> make_multigrid(flow::FlowLevel fine, const NumericsSettings& numerics) {
+  const MultigridSettings& mg = numerics.multigrid;
+  return std::make_unique<Multigrid>(
+      std::move(fine),
+      numerics,
+      MultigridOptions{mg.levels, mg.cycle, mg.pre_sweeps, mg.post_sweeps},
+      PseudoTime{numerics.cfl,
+                 numerics.scheme == SchemeKind::kRoeMuscl ? upwind_rk5() : Rk5Coeffs{}});
+}
+
+void Multigrid::set_physical_rate(double rate) {
+  for (flow::FlowLevel& L : levels_) L.physical_rate = rate;
 }
 
 double Multigrid::cycle() {

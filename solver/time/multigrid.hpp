@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "case/case.hpp"
@@ -44,8 +45,14 @@ class Multigrid {
   int levels() const { return static_cast<int>(levels_.size()); }
   const flow::FlowLevel& level(int l) const { return levels_[l]; }
 
-  // Re-reads the finest level's geometry (after the grid moved) into every coarse level.
+  // Re-reads the finest level's geometry (after the grid moved) into every coarse level: nodes
+  // and metrics, and face speeds summed over the fine faces each coarse face is made of.
   void update_coarse_geometry();
+
+  // The physical-time coefficient c_new / dtau of dual time on every level (0: steady). The
+  // known levels' source belongs to the finest level only: on a coarse level a constant term
+  // cancels against its forcing.
+  void set_physical_rate(double rate);
 
  private:
   void visit(int l);
@@ -63,5 +70,9 @@ class Multigrid {
   std::vector<Array3<Cons>> restricted_;  // U_c^0 of each coarse level
   std::vector<ResidualSmoother> smoothers_;
 };
+
+// The multigrid of the numerics' settings (levels, cycle, sweeps, CFL, the RK coefficients of
+// the scheme's family) below this finest level.
+std::unique_ptr<Multigrid> make_multigrid(flow::FlowLevel fine, const NumericsSettings& numerics);
 
 }  // namespace rollsim::time

@@ -13,7 +13,7 @@ void refresh(flow::FlowLevel& L) {
   bc::update_primitives_and_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);
 }
 
-// Q <- Q - D + P
+// Q <- Q - D + P, plus physical_rate V U + physical_source in dual time.
 void combine(flow::FlowLevel& L) {
   const std::size_t n = L.Q.size();
   Cons* q = L.Q.data();
@@ -21,6 +21,18 @@ void combine(flow::FlowLevel& L) {
   const Cons* p = L.forcing.data();
 #pragma omp parallel for
   for (std::size_t c = 0; c < n; ++c) q[c].q += p[c].q - d[c].q;
+  if (L.physical_rate == 0.0) return;
+  const bool source = L.physical_source.size() == n;
+#pragma omp parallel for
+  for (int k = 0; k < L.block.ck(); ++k) {
+    for (int j = 0; j < L.block.cj(); ++j) {
+      for (int i = 0; i < L.block.ci(); ++i) {
+        Vec5& r = L.Q(i, j, k).q;
+        r += (L.physical_rate * L.block.metrics.volume(i, j, k)) * L.U(i, j, k).q;
+        if (source) r += L.physical_source(i, j, k).q;
+      }
+    }
+  }
 }
 
 void scale(Array3<Cons>& a, double s) {
@@ -87,16 +99,21 @@ double rk5_step(flow::FlowLevel& L, const ResidualSmoother& smoother, const Pseu
     }
     combine(L);
     if (s == 0) residual = rms_density_residual(L);
-      // The smoothing acts on the local increments dt / V R, not on R: cell volumes span many
-      // orders of magnitude, and smoothing R would carry large cells' residuals into small ones.
+    const double a = pt.rk.alpha[s];
+    // The smoothing acts on the local increments dt / V R, not on R: cell volumes span many
+    // orders of magnitude, and smoothing R would carry large cells' residuals into small ones.
 #pragma omp parallel for
     for (int k = 0; k < nk; ++k) {
       for (int j = 0; j < nj; ++j) {
-        for (int i = 0; i < ni; ++i) L.Q(i, j, k).q *= L.dt_over_volume(i, j, k);
+        for (int i = 0; i < ni; ++i) {
+          const double dt_v = L.dt_over_volume(i, j, k);
+          const double implicit =
+              1.0 + a * L.physical_rate * dt_v * L.block.metrics.volume(i, j, k);
+          L.Q(i, j, k).q *= dt_v / implicit;
+        }
       }
     }
     smoother.apply(L.Q);
-    const double a = pt.rk.alpha[s];
 #pragma omp parallel for
     for (int k = 0; k < nk; ++k) {
       for (int j = 0; j < nj; ++j) {

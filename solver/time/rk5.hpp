@@ -5,7 +5,10 @@
 //   D^(s-1) = beta_s D(U^(s-1)) + (1 - beta_s) D^(s-2),
 //
 // with the dissipation evaluated at stages 1, 3 and 5 only and blended, local time steps and
-// implicit residual smoothing of each stage's residual.
+// implicit residual smoothing of each stage's residual. In dual time the residual is the
+// unsteady R* (flow_level.hpp) and its physical-time term is treated point-implicitly
+// (Melson, Sanetrik and Atkins 1993): each stage's step is dt / (1 + alpha_s c_new dt / dtau),
+// which keeps the stages stable where the local pseudo time step exceeds the physical one.
 #pragma once
 
 #include <array>
@@ -34,7 +37,8 @@ struct PseudoTime {
 // One RK5 step of the level; returns the RMS density residual (R_rho / V) of its first stage.
 double rk5_step(flow::FlowLevel& level, const ResidualSmoother& smoother, const PseudoTime& pt);
 
-// R = Q - D + P of the level at its current U (ghosts and time step refreshed), into level.Q.
+// R = Q - D + P (+ the physical-time term) of the level at its current U (ghosts and time step
+// refreshed), into level.Q.
 void full_residual(flow::FlowLevel& level, double cfl);
 
 // sqrt(sum over cells of (R_rho / V)^2 / cells) of level.Q, summed plane by plane in order.

@@ -11,6 +11,7 @@
 #include "grid/deformation.hpp"
 #include "time/multigrid.hpp"
 #include "time/rk5.hpp"
+#include "uniform_flow.hpp"
 
 namespace rollsim::flow {
 namespace {
@@ -21,18 +22,6 @@ grid::Block deformed_tiny_block() {
   Array3<Vec3> nodes = g.nodes;
   grid::ElevonDeformation(g, grid::ElevonSpec{}).deform(10.0, nodes);
   return grid::make_block(g.topology, std::move(nodes));
-}
-
-double max_deviation(const FlowLevel& L, const Cons& u) {
-  double d = 0.0;
-  for (int k = 0; k < L.block.ck(); ++k) {
-    for (int j = 0; j < L.block.cj(); ++j) {
-      for (int i = 0; i < L.block.ci(); ++i) {
-        d = std::max(d, (L.U(i, j, k).q - u.q).cwiseAbs().maxCoeff());
-      }
-    }
-  }
-  return d;
 }
 
 struct SchemeCase {

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include <gtest/gtest.h>
 #include <hdf5.h>
-#include <unistd.h>
 
 #include <bit>
 #include <cstdint>
@@ -9,8 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <random>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -21,70 +18,25 @@
 #include "io/grid_hdf5.hpp"
 #include "io/plot3d.hpp"
 #include "io/vtk_writer.hpp"
+#include "scratch_files.hpp"
 
 namespace rollsim::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A fresh directory under the system's temporary directory, removed with everything in it.
-class ScratchDirectory {
- public:
-  ScratchDirectory() {
-    std::random_device seed;
-    const std::string name =
-        "rollsim_grid_io_test_" + std::to_string(::getpid()) + "_" + std::to_string(seed());
-    path_ = fs::temp_directory_path() / name;
-    fs::create_directories(path_);
-  }
-  ScratchDirectory(const ScratchDirectory&) = delete;
-  ScratchDirectory& operator=(const ScratchDirectory&) = delete;
-  ~ScratchDirectory() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using testing::corrupt_dataset;
+using testing::expect_runtime_error_naming;
+using testing::overwrite_bytes;
+using testing::ScratchDirectory;
 
 std::vector<char> read_bytes(const std::string& path) {
   std::ifstream is(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(is), std::istreambuf_iterator<char>()};
 }
 
-void overwrite_bytes(const std::string& path,
-                     std::uintmax_t offset,
-                     std::size_t count,
-                     unsigned char value) {
-  std::fstream f(path, std::ios::binary | std::ios::in | std::ios::out);
-  ASSERT_TRUE(f) << path;
-  f.seekp(static_cast<std::streamoff>(offset));
-  const std::vector<char> bytes(count, static_cast<char>(value));
-  f.write(bytes.data(), static_cast<std::streamsize>(count));
-  ASSERT_TRUE(f) << path << " at " << offset;
-}
-
 bool bitwise_equal(const Array3<Vec3>& a, const Array3<Vec3>& b) {
   return a.ni() == b.ni() && a.nj() == b.nj() && a.nk() == b.nk() &&
          std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
-}
-
-// Expects `call` to throw std::runtime_error whose message names `path` (and `also`).
-template <class Call>
-void expect_runtime_error_naming(Call call, const std::string& path, const std::string& also = "") {
-  try {
-    call();
-    ADD_FAILURE() << "no exception for " << path;
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(path), std::string::npos) << what;
-    if (!also.empty()) {
-      EXPECT_NE(what.find(also), std::string::npos) << what;
-    }
-  }
 }
 
 // The coarse grid with non-default settings everywhere, deflected by 7.5 deg.
@@ -138,32 +90,6 @@ TEST(GridHdf5, RoundTripOfADeflectedGridIsExact) {
   EXPECT_EQ(entries, 1);
 }
 
-// The file address and size of the single chunk of a dataset, from HDF5 itself.
-struct Extent {
-  haddr_t address = HADDR_UNDEF;
-  hsize_t size = 0;
-};
-
-Extent chunk_extent(const std::string& path, const std::string& dataset) {
-  Extent extent;
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file < 0) return extent;
-  const hid_t set = H5Dopen2(file, dataset.c_str(), H5P_DEFAULT);
-  if (set >= 0) {
-    const hid_t space = H5Dget_space(set);
-    hsize_t chunks = 0;
-    if (H5Dget_num_chunks(set, space, &chunks) >= 0 && chunks == 1) {
-      unsigned filter_mask = 0;
-      std::vector<hsize_t> offset(H5Sget_simple_extent_ndims(space));
-      H5Dget_chunk_info(set, space, 0, offset.data(), &filter_mask, &extent.address, &extent.size);
-    }
-    H5Sclose(space);
-    H5Dclose(set);
-  }
-  H5Fclose(file);
-  return extent;
-}
-
 class CorruptDataset : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(CorruptDataset, IsReportedNamingFileAndDataset) {
@@ -171,12 +97,7 @@ TEST_P(CorruptDataset, IsReportedNamingFileAndDataset) {
   const std::string path = dir.file("corrupt.h5");
   write_grid_hdf5(path, deflected_coarse_grid());
   const std::string dataset = GetParam();
-  const Extent chunk = chunk_extent(path, dataset);
-  ASSERT_NE(chunk.address, HADDR_UNDEF) << dataset;
-  ASSERT_GE(chunk.size, 64u) << dataset;
-  ASSERT_LE(chunk.address + chunk.size, fs::file_size(path)) << dataset;
-  // 64 bytes in the middle of the (Fletcher32-checked) raw data.
-  overwrite_bytes(path, chunk.address + chunk.size / 2 - 32, 64, 0xFF);
+  corrupt_dataset(path, dataset);
   expect_runtime_error_naming([&] { read_grid_hdf5(path); }, path, dataset);
 }
 

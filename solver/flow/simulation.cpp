@@ -1,0 +1,229 @@
+// SPDX-License-Identifier: MIT
+#include "flow/simulation.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "flow/free_stream.hpp"
+
+namespace rollsim::flow {
+namespace {
+
+double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
+
+bool free_to_roll(CouplingKind c) {
+  return c != CouplingKind::kPrescribed && c != CouplingKind::kFixed;
+}
+
+dynamics::RollState initial_roll(const MotionSettings& motion) {
+  return free_to_roll(motion.coupling) ? dynamics::initial_state(motion)
+                                       : dynamics::prescribed_state(motion, 0.0);
+}
+
+Cons rolled(const Cons& u, double phi) {
+  return Cons(u.rho(), grid::roll_about_x(u.momentum(), phi), u.rho_E());
+}
+
+}  // namespace
+
+Simulation Simulation::start(const CaseSpec& spec,
+                             const std::optional<Array3<Cons>>& steady_start,
+                             const std::function<void(const CycleRecord&)>& steady_progress) {
+  validate(spec);
+  grid::CoGrid body = grid::generate_c_o_grid(grid_spec_of(spec.grid));
+  const double delta0 = dynamics::Schedule(spec.schedule).delta_deg(0.0);
+  const dynamics::RollState roll0 = initial_roll(spec.motion);
+
+  // The steady solution in body axes at the initial attitude, then turned into the wind frame.
+  CaseSpec steady = spec;
+  steady.steady.phi_deg = degrees(roll0.phi);
+  steady.steady.delta_deg = delta0;
+  Array3<Vec3> nodes;
+  grid::ElevonDeformation(body, grid::ElevonSpec{}).deform(delta0, nodes);
+  SteadySolver solver(steady, body.topology, std::move(nodes));
+  if (steady_start) solver.set_state(*steady_start);
+  const SteadyOutcome outcome = solver.solve(steady_progress);
+  SimulationState state;
+  state.pose = {roll0.phi, delta0};
+  state.U = solver.state();
+  for (Cons& u : state.U) u = rolled(u, roll0.phi);
+
+  Simulation sim(spec, std::move(body), std::move(state));
+  // Level 0 is measured on the rolled grid like every later level.
+  const ForceCoefficients f = sim.forces(sim.state_.pose);
+  sim.state_.roll = dynamics::start_history(roll0, f.Cl());
+  StepRecord r = sim.record_of(f, sim.state_.pose);
+  r.inner_cycles = outcome.cycles;
+  r.inner_residual = outcome.history.empty() ? 0.0 : outcome.history.back().residual;
+  r.inner_drop_orders = outcome.residual_drop_orders;
+  sim.state_.history.push_back(r);
+  return sim;
+}
+
+Simulation Simulation::resume(const CaseSpec& spec, SimulationState state) {
+  validate(spec);
+  if (state.history.size() != static_cast<std::size_t>(state.step) + 1) {
+    throw std::invalid_argument("resume: the state holds " + std::to_string(state.history.size()) +
+                                " history rows for step " + std::to_string(state.step));
+  }
+  grid::CoGrid body = grid::generate_c_o_grid(grid_spec_of(spec.grid));
+  return Simulation(spec, std::move(body), std::move(state));
+}
+
+Simulation::Simulation(const CaseSpec& spec, grid::CoGrid body, SimulationState state)
+    : spec_(spec),
+      body_(std::move(body)),
+      motion_(body_, grid::ElevonSpec{}),
+      schedule_(spec.schedule),
+      steps_total_(static_cast<int>(std::llround(spec.time.tau_end / spec.time.dtau))),
+      state_(std::move(state)) {
+  if (free_to_roll(spec_.motion.coupling))
+    integrator_ = dynamics::make_roll_integrator(spec_.motion);
+  motion_.place(state_.pose.phi, state_.pose.delta_deg, nodes_now_);
+  const Gas gas{spec_.flow.gamma};
+  FlowLevel fine =
+      make_flow_level(grid::make_block(body_.topology, nodes_now_),
+                      bc::c_o_boundaries(),
+                      flux::make_scheme(spec_.numerics, 0),
+                      gas,
+                      free_stream_state(spec_.flow.mach, spec_.flow.alpha_deg, 0.0, gas));
+  set_interior_state(fine, state_.U, "resume");
+  volume_now_ = fine.block.metrics.volume;
+  multigrid_ = time::make_multigrid(std::move(fine), spec_.numerics);
+  if (state_.step > 0) {
+    Array3<Vec3> nodes_prev;
+    motion_.place(state_.pose_prev.phi, state_.pose_prev.delta_deg, nodes_prev);
+    volume_prev_ = grid::compute_metrics(nodes_prev).volume;
+    swept_now_ = grid::swept_volumes(nodes_prev, nodes_now_);
+  }
+}
+
+Array3<Vec3> Simulation::body_nodes() const {
+  Array3<Vec3> nodes;
+  motion_.place(0.0, state_.pose.delta_deg, nodes);
+  return nodes;
+}
+
+const StepRecord& Simulation::physical_step() {
+  const int step = state_.step + 1;
+  const double tau = tau_of(step);
+  const double dtau = spec_.time.dtau;
+  const time::BackwardDifference bdf = state_.step > 0 ? time::kBdf2 : time::kBdf1;
+  FlowLevel& fine = multigrid_->finest();
+  fine.physical_source =
+      time::physical_source(bdf, dtau, volume_now_, state_.U, volume_prev_, state_.U_prev);
+  multigrid_->set_physical_rate(bdf.c_new / dtau);
+
+  const bool strong = integrator_ && integrator_->strongly_coupled();
+  dynamics::RollState roll = integrator_ ? integrator_->predict(state_.roll, dtau)
+                                         : dynamics::prescribed_state(spec_.motion, tau);
+  GridPose pose{roll.phi, schedule_.delta_deg(tau)};
+  move_grid(pose, bdf);
+
+  const TimeSettings& t = spec_.time;
+  ForceCoefficients f;
+  double first = 0.0;
+  double residual = 0.0;
+  double drop = 0.0;
+  double cl_before = std::numeric_limits<double>::quiet_NaN();
+  int cycles = 0;
+  while (true) {
+    residual = multigrid_->cycle();
+    ++cycles;
+    if (!std::isfinite(residual)) {
+      throw std::runtime_error("step " + std::to_string(step) +
+                               ": the inner residual is not finite at cycle " +
+                               std::to_string(cycles) + " (lower time.dtau or numerics.cfl?)");
+    }
+    if (cycles == 1) first = residual;
+    f = forces(pose);
+    if (strong) roll = integrator_->update(state_.roll, f.Cl(), dtau);
+    drop = first > 0.0 && residual > 0.0 ? std::log10(first / residual) : 0.0;
+    const bool settled = std::abs(f.Cl() - cl_before) < t.inner_cl_change;
+    if (residual == 0.0 || drop >= t.inner_residual_drop || settled ||
+        cycles >= t.inner_max_cycles) {
+      break;
+    }
+    cl_before = f.Cl();
+    if (strong) {
+      pose.phi = roll.phi;
+      move_grid(pose, bdf);
+    }
+  }
+  if (integrator_ && !strong) roll = integrator_->update(state_.roll, f.Cl(), dtau);
+
+  state_.roll = dynamics::advance(state_.roll, roll, f.Cl());
+  accept(pose);
+  StepRecord r = record_of(f, pose);
+  r.step = step;
+  r.tau = tau;
+  r.phi_deg = degrees(roll.phi);
+  r.dphi_dtau = roll.rate;
+  r.inner_cycles = cycles;
+  r.inner_residual = residual;
+  r.inner_drop_orders = drop;
+  state_.history.push_back(r);
+  return state_.history.back();
+}
+
+void Simulation::move_grid(const GridPose& pose, const time::BackwardDifference& bdf) {
+  Array3<Vec3> nodes;
+  motion_.place(pose.phi, pose.delta_deg, nodes);
+  swept_new_ = grid::swept_volumes(nodes_now_, nodes);
+  grid::Block block = grid::make_block(body_.topology, std::move(nodes));
+  block.face_speed = time::gcl_face_speeds(bdf, spec_.time.dtau, swept_new_, swept_now_);
+  multigrid_->finest().block = std::move(block);
+  multigrid_->update_coarse_geometry();
+}
+
+ForceCoefficients Simulation::forces(const GridPose& pose) {
+  FlowLevel& L = multigrid_->finest();
+  // The state after the last coarse-grid correction, not the one of the last RK stage.
+  bc::update_primitives_and_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);
+  const double phi = degrees(pose.phi);
+  return integrate_forces(L.block,
+                          L.bc,
+                          L.W,
+                          L.free_stream.p(),
+                          spec_.flow.alpha_deg,
+                          phi,
+                          force_references(spec_.motion),
+                          phi);
+}
+
+StepRecord Simulation::record_of(const ForceCoefficients& f, const GridPose& pose) const {
+  const FlowLevel& L = multigrid_->finest();
+  const VortexBreakdown b = detect_breakdown(L.block, L.W, L.free_stream, L.gas);
+  StepRecord r;
+  r.step = state_.step;
+  r.tau = tau();
+  r.phi_deg = degrees(pose.phi);
+  r.dphi_dtau = state_.roll.state.rate;
+  r.Cl = f.Cl();
+  r.delta_deg = pose.delta_deg;
+  r.CL = f.CL;
+  r.CD = f.CD;
+  r.Cn = f.Cn();
+  r.breakdown_port_x = b.port.x;
+  r.breakdown_starboard_x = b.starboard.x;
+  return r;
+}
+
+void Simulation::accept(const GridPose& pose) {
+  const FlowLevel& L = multigrid_->finest();
+  state_.U_prev = std::move(state_.U);
+  state_.U = interior_state(L);
+  volume_prev_ = std::move(volume_now_);
+  volume_now_ = L.block.metrics.volume;
+  swept_now_ = std::move(swept_new_);
+  nodes_now_ = L.block.nodes;
+  state_.pose_prev = state_.pose;
+  state_.pose = pose;
+  ++state_.step;
+}
+
+}  // namespace rollsim::flow

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+// The coupled free-to-roll simulation ("level 3"): the Euler equations in dual time on the grid
+// that rolls with the wing and deforms with the elevons, coupled to the roll equation
+// phi'' = K C_l (testcase.md 3 and 4). The flow is solved in the wind frame; reported angles,
+// rates and coefficients are the body's. No I/O: the caller writes histories and checkpoints
+// from state().
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "case/case.hpp"
+#include "dynamics/roll.hpp"
+#include "dynamics/schedule.hpp"
+#include "flow/simulation_state.hpp"
+#include "flow/steady.hpp"
+#include "grid/c_o_grid.hpp"
+#include "grid/grid_motion.hpp"
+#include "time/dual_time.hpp"
+#include "time/multigrid.hpp"
+
+namespace rollsim::flow {
+
+class Simulation {
+ public:
+  // A run from the steady solution at its initial attitude (motion.phi0_deg, the schedule's
+  // delta at tau = 0), converged with the case's steady settings from steady_start (body axes,
+  // e.g. the solution of steady.restart) or the free stream; steady_progress sees its cycles.
+  static Simulation start(const CaseSpec& spec,
+                          const std::optional<Array3<Cons>>& steady_start = std::nullopt,
+                          const std::function<void(const CycleRecord&)>& steady_progress = {});
+  // A run continued from a state (a checkpoint of the same case).
+  static Simulation resume(const CaseSpec& spec, SimulationState state);
+
+  // Physical step n + 1: the schedule's delta, the roll prediction and the grid moved there,
+  // pseudo-time cycles on the BDF residual (the strong couplings update the roll and move the
+  // grid in each), the roll correction, the history row. Returns that row.
+  const StepRecord& physical_step();
+
+  int steps_total() const { return steps_total_; }
+  bool finished() const { return state_.step >= steps_total_; }
+  double tau() const { return tau_of(state_.step); }
+  const SimulationState& state() const { return state_; }
+  const CaseSpec& spec() const { return spec_; }
+  const FlowLevel& finest() const { return multigrid_->finest(); }
+  const grid::CoGridTopology& topology() const { return body_.topology; }
+  // The nodes of the current deflection in body axes (not rolled), for surface pictures.
+  Array3<Vec3> body_nodes() const;
+
+ private:
+  Simulation(const CaseSpec& spec, grid::CoGrid body, SimulationState state);
+
+  double tau_of(int step) const { return step * spec_.time.dtau; }
+  // Puts the finest level's grid at `pose` for the step from level n: nodes, metrics and the
+  // face speeds of the GCL from the swept volumes; the coarse levels follow.
+  void move_grid(const GridPose& pose, const time::BackwardDifference& bdf);
+  ForceCoefficients forces(const GridPose& pose);
+  StepRecord record_of(const ForceCoefficients& f, const GridPose& pose) const;
+  void accept(const GridPose& pose);
+
+  CaseSpec spec_;
+  grid::CoGrid body_;
+  grid::GridMotion motion_;
+  dynamics::Schedule schedule_;
+  std::optional<dynamics::RollIntegrator> integrator_;  // none for prescribed and fixed motion
+  std::unique_ptr<time::Multigrid> multigrid_;
+  int steps_total_ = 0;
+
+  SimulationState state_;
+  Array3<Vec3> nodes_now_;       // the grid at level n
+  Array3<double> volume_now_;    // cell volumes at level n
+  Array3<double> volume_prev_;   // ... and n - 1
+  grid::FaceScalars swept_now_;  // volumes swept from level n - 1 to n
+  grid::FaceScalars swept_new_;  // ... and from n to the grid of the current iterate
+};
+
+}  // namespace rollsim::flow

@@ -1,0 +1,16 @@
+// SPDX-License-Identifier: MIT
+#include "grid/grid_motion.hpp"
+
+namespace rollsim::grid {
+
+GridMotion::GridMotion(const CoGrid& body, const ElevonSpec& elevon) : deformation_(body, elevon) {}
+
+void GridMotion::place(double phi, double delta_deg, Array3<Vec3>& out) const {
+  deformation_.deform(delta_deg, out);
+  const std::size_t n = out.size();
+  Vec3* x = out.data();
+#pragma omp parallel for
+  for (std::size_t p = 0; p < n; ++p) x[p] = roll_about_x(x[p], phi);
+}
+
+}  // namespace rollsim::grid

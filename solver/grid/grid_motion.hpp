@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+// The moving grid of a free-to-roll run: the body grid with its elevons deflected by delta
+// (grid/deformation.hpp), then rolled rigidly by phi about the x axis. The flow is solved in
+// the wind frame, where the free stream stays (cos alpha, 0, sin alpha); rolling the grid by
+// phi is the same as the free stream of testcase.md 2 in body axes.
+#pragma once
+
+#include <cmath>
+
+#include "core/array3.hpp"
+#include "core/vec3.hpp"
+#include "grid/c_o_grid.hpp"
+#include "grid/deformation.hpp"
+
+namespace rollsim::grid {
+
+class GridMotion {
+ public:
+  GridMotion(const CoGrid& body, const ElevonSpec& elevon);
+
+  // The node positions at roll angle phi [rad] and deflection delta [deg]; `out` is resized as
+  // needed. The same pose always gives bitwise the same nodes.
+  void place(double phi, double delta_deg, Array3<Vec3>& out) const;
+
+ private:
+  ElevonDeformation deformation_;
+};
+
+// v rolled by phi [rad] about x: the body's components in the wind frame.
+inline Vec3 roll_about_x(const Vec3& v, double phi) {
+  const double c = std::cos(phi);
+  const double s = std::sin(phi);
+  return Vec3(v.x(), c * v.y() - s * v.z(), s * v.y() + c * v.z());
+}
+
+}  // namespace rollsim::grid

@@ -1,0 +1,144 @@
+// SPDX-License-Identifier: MIT
+// Dual time on the moving grid: swept volumes that close every cell, and the geometric
+// conservation law (a uniform flow stays uniform on the rolling, deforming grid).
+#include "time/dual_time.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "flow/free_stream.hpp"
+#include "grid/c_o_grid.hpp"
+#include "grid/grid_motion.hpp"
+#include "grid/metrics.hpp"
+#include "time/multigrid.hpp"
+#include "uniform_flow.hpp"
+
+namespace rollsim::time {
+namespace {
+
+// The outward sum over the six faces of cell (i, j, k).
+double cell_sum(const grid::FaceScalars& f, int i, int j, int k) {
+  return f.i(i + 1, j, k) - f.i(i, j, k) + f.j(i, j + 1, k) - f.j(i, j, k) + f.k(i, j, k + 1) -
+         f.k(i, j, k);
+}
+
+TEST(SweptVolumes, AddUpToTheVolumeChangeOfEveryCell) {
+  const grid::CoGrid g = grid::generate_c_o_grid(grid::grid_preset("tiny"));
+  Array3<Vec3> to = g.nodes;
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  for (Vec3& x : to) {
+    // A roll, and node displacements of the size of the near-wall cells.
+    x = grid::roll_about_x(x, 0.3) + 0.01 * Vec3(jitter(random), jitter(random), jitter(random));
+  }
+  const grid::Metrics before = grid::compute_metrics(g.nodes);
+  const grid::Metrics after = grid::compute_metrics(to);
+  const grid::FaceScalars swept = grid::swept_volumes(g.nodes, to);
+  double worst = 0.0;
+  double largest = 0.0;
+  double largest_volume = 0.0;
+  for (int k = 0; k < before.volume.nk(); ++k) {
+    for (int j = 0; j < before.volume.nj(); ++j) {
+      for (int i = 0; i < before.volume.ni(); ++i) {
+        const double change = after.volume(i, j, k) - before.volume(i, j, k);
+        worst = std::max(worst, std::abs(cell_sum(swept, i, j, k) - change));
+        largest = std::max(largest, std::abs(change));
+        largest_volume = std::max(largest_volume, before.volume(i, j, k));
+      }
+    }
+  }
+  ASSERT_GT(largest, 1e-3);
+  // Round-off of the volume formula, which scales with the largest (far-field) cells.
+  EXPECT_LT(worst, 1e-14 * largest_volume) << "largest volume " << largest_volume;
+}
+
+TEST(SweptVolumes, ArePositiveAlongTheFaceVectorAndZeroForARigidSlide) {
+  const grid::CoGrid g = grid::generate_c_o_grid(grid::grid_preset("tiny"));
+  Array3<Vec3> to = g.nodes;
+  // A translation along x sweeps volume through i faces but changes no cell.
+  for (Vec3& x : to) x += Vec3(0.1, 0.0, 0.0);
+  const grid::FaceScalars swept = grid::swept_volumes(g.nodes, to);
+  const grid::Metrics m = grid::compute_metrics(g.nodes);
+  // Every face sweeps S . (0.1, 0, 0) for a uniform translation.
+  double worst = 0.0;
+  for (int k = 0; k < m.face_i.nk(); ++k) {
+    for (int j = 0; j < m.face_i.nj(); ++j) {
+      for (int i = 0; i < m.face_i.ni(); ++i) {
+        worst = std::max(worst, std::abs(swept.i(i, j, k) - 0.1 * m.face_i(i, j, k).x()));
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-13);
+}
+
+struct SchemeCase {
+  const char* name;
+  SchemeKind kind;
+};
+
+class GeometricConservation : public ::testing::TestWithParam<SchemeCase> {};
+
+// BDF1 then BDF2 steps with large, irregular motions: the roll phi(tau) and the elevons
+// delta(tau) of the deforming grid, with free-stream ghosts in place of the wall. The swept
+// volumes give the face speeds; any inconsistency between them and the volume change would
+// act as a mass source and show at the first step.
+TEST_P(GeometricConservation, UniformFlowStaysUniformOnTheRollingDeformingGrid) {
+  NumericsSettings numerics;
+  numerics.scheme = GetParam().kind;
+  const Gas gas;
+  const Prim w_inf = flow::free_stream_state(0.5, 17.0, 0.0, gas);
+  const Cons u_inf = to_cons(w_inf, gas);
+  const grid::CoGrid g = grid::generate_c_o_grid(grid::grid_preset("tiny"));
+  const grid::GridMotion motion(g, grid::ElevonSpec{});
+  bc::BlockBoundaries bc = bc::c_o_boundaries();
+  bc.k_min = bc::Side::kFixed;
+  const double dtau = 0.4;
+  const auto pose = [](int n) {
+    const double tau = 0.4 * n;
+    return std::pair{0.5 * std::sin(0.9 * tau), 10.0 * std::sin(1.3 * tau + 0.4)};
+  };
+  Array3<Vec3> now;
+  motion.place(pose(0).first, pose(0).second, now);
+  auto mg = make_multigrid(
+      flow::make_flow_level(
+          grid::make_block(g.topology, now), bc, flux::make_scheme(numerics, 0), gas, w_inf),
+      numerics);
+  Array3<Cons> U_now(g.topology.ni - 1, g.topology.nj - 1, g.topology.nk - 1, u_inf);
+  Array3<Cons> U_prev;
+  Array3<double> V_now = mg->finest().block.metrics.volume;
+  Array3<double> V_prev;
+  grid::FaceScalars swept_now;
+  for (int n = 0; n < 6; ++n) {
+    const BackwardDifference bdf = n == 0 ? kBdf1 : kBdf2;
+    Array3<Vec3> next;
+    motion.place(pose(n + 1).first, pose(n + 1).second, next);
+    grid::FaceScalars swept_new = grid::swept_volumes(now, next);
+    grid::Block block = grid::make_block(g.topology, next);
+    block.face_speed = gcl_face_speeds(bdf, dtau, swept_new, swept_now);
+    flow::FlowLevel& fine = mg->finest();
+    fine.block = std::move(block);
+    mg->update_coarse_geometry();
+    fine.physical_source = physical_source(bdf, dtau, V_now, U_now, V_prev, U_prev);
+    mg->set_physical_rate(bdf.c_new / dtau);
+    double residual = 0.0;
+    for (int cycle = 0; cycle < 5; ++cycle) residual = mg->cycle();
+    EXPECT_LT(residual, 1e-12) << "step " << n + 1;
+    EXPECT_LT(flow::max_deviation(mg->finest(), u_inf), 1e-12) << "step " << n + 1;
+    U_prev = U_now;
+    V_prev = V_now;
+    V_now = mg->finest().block.metrics.volume;
+    swept_now = std::move(swept_new);
+    now = std::move(next);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Schemes,
+                         GeometricConservation,
+                         ::testing::Values(SchemeCase{"jst", SchemeKind::kJst},
+                                           SchemeCase{"roe_muscl", SchemeKind::kRoeMuscl}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace rollsim::time

@@ -1,0 +1,167 @@
+// SPDX-License-Identifier: MIT
+// The coupled free-to-roll simulation on the tiny grid: a restart that continues bit for bit
+// for every coupling, the time accuracy of the flow in a forced roll oscillation, and the
+// physics of an elevon step (its sign and its mirror image).
+#include "flow/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+namespace rollsim::flow {
+namespace {
+
+// A short run on the tiny grid: the steady start loosely converged, few inner cycles.
+CaseSpec tiny_case(CouplingKind coupling) {
+  CaseSpec spec;
+  spec.grid.preset = "tiny";
+  spec.steady.max_cycles = 40;
+  spec.time.dtau = 0.5;
+  spec.time.inner_max_cycles = 4;
+  spec.motion.coupling = coupling;
+  spec.motion.amplitude_deg = 4.0;
+  spec.motion.reduced_frequency = 0.5;
+  // The elevons move from the first step on.
+  spec.schedule.preset = "custom";
+  spec.schedule.segments = {{SegmentKind::kRamp, 0.0, 2.0, 0.0, 5.0, 0.0},
+                            {SegmentKind::kHold, 2.0, 100.0, 5.0, 5.0, 0.0}};
+  return spec;
+}
+
+bool bitwise_equal(const Array3<Cons>& a, const Array3<Cons>& b) {
+  return a.ni() == b.ni() && a.nj() == b.nj() && a.nk() == b.nk() &&
+         std::memcmp(a.data(), b.data(), a.size() * sizeof(Cons)) == 0;
+}
+
+class Restart : public ::testing::TestWithParam<CouplingKind> {};
+
+// N steps against N/2, a new simulation from the state, and N/2 more: the same histories and
+// states. The state must carry both time levels, the grid poses and the roll history.
+TEST_P(Restart, ContinuesBitForBit) {
+  const CaseSpec spec = tiny_case(GetParam());
+  Simulation straight = Simulation::start(spec);
+  const SimulationState start = straight.state();
+  for (int n = 0; n < 6; ++n) straight.physical_step();
+
+  Simulation first_half = Simulation::resume(spec, start);
+  for (int n = 0; n < 3; ++n) first_half.physical_step();
+  Simulation second_half = Simulation::resume(spec, first_half.state());
+  for (int n = 0; n < 3; ++n) second_half.physical_step();
+
+  const SimulationState& a = straight.state();
+  const SimulationState& b = second_half.state();
+  EXPECT_EQ(a.step, 6);
+  EXPECT_EQ(a.history, b.history);
+  EXPECT_EQ(a.roll, b.roll);
+  EXPECT_EQ(a.pose, b.pose);
+  EXPECT_EQ(a.pose_prev, b.pose_prev);
+  EXPECT_TRUE(bitwise_equal(a.U, b.U));
+  EXPECT_TRUE(bitwise_equal(a.U_prev, b.U_prev));
+  // The run really moved: the elevons, and the roll unless it is held.
+  EXPECT_GT(a.pose.delta_deg, 4.0);
+  if (GetParam() != CouplingKind::kFixed) {
+    EXPECT_NE(a.pose.phi, 0.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Couplings,
+                         Restart,
+                         ::testing::Values(CouplingKind::kTransferMatrix,
+                                           CouplingKind::kTrapezoidal,
+                                           CouplingKind::kBdf2,
+                                           CouplingKind::kPrescribed,
+                                           CouplingKind::kFixed),
+                         [](const auto& info) {
+                           switch (info.param) {
+                             case CouplingKind::kTransferMatrix:
+                               return "transfer_matrix";
+                             case CouplingKind::kTrapezoidal:
+                               return "trapezoidal";
+                             case CouplingKind::kBdf2:
+                               return "bdf2";
+                             case CouplingKind::kPrescribed:
+                               return "prescribed";
+                             case CouplingKind::kFixed:
+                               return "fixed";
+                           }
+                           return "unknown";
+                         });
+
+TEST(Simulation, ResumeRefusesAStateWhoseHistoryDoesNotMatchItsStep) {
+  const CaseSpec spec = tiny_case(CouplingKind::kTrapezoidal);
+  SimulationState state = Simulation::start(spec).state();
+  state.step = 3;
+  EXPECT_THROW(Simulation::resume(spec, state), std::invalid_argument);
+}
+
+// C_l at tau = 2 of a forced roll oscillation phi = A sin(k tau), the inner iterations converged
+// far below the time error.
+double forced_oscillation_cl(double dtau) {
+  CaseSpec spec = tiny_case(CouplingKind::kPrescribed);
+  spec.schedule.preset = "none";
+  spec.schedule.segments.clear();
+  spec.steady.max_cycles = 200;
+  spec.motion.amplitude_deg = 5.0;
+  spec.motion.reduced_frequency = 1.0;
+  spec.time.dtau = dtau;
+  spec.time.tau_end = 1.0;
+  spec.time.inner_max_cycles = 200;
+  spec.time.inner_residual_drop = 3.0;
+  spec.time.inner_cl_change = 0.0;
+  Simulation sim = Simulation::start(spec);
+  while (!sim.finished()) sim.physical_step();
+  EXPECT_DOUBLE_EQ(sim.tau(), 1.0);
+  return sim.state().history.back().Cl;
+}
+
+// BDF2 (after one BDF1 step) is second order in time: the differences between C_l at dtau, dtau/2
+// and dtau/4 fall by 4 per halving.
+TEST(Simulation, ForcedRollOscillationIsSecondOrderInTime) {
+  const double c1 = forced_oscillation_cl(0.2);
+  const double c2 = forced_oscillation_cl(0.1);
+  const double c4 = forced_oscillation_cl(0.05);
+  const double order = std::log2(std::abs(c1 - c2) / std::abs(c2 - c4));
+  RecordProperty("observed_order", std::to_string(order));
+  EXPECT_GT(order, 1.8) << "C_l " << c1 << ", " << c2 << ", " << c4;
+  EXPECT_GT(std::abs(c1 - c4), 1e-6);  // the motion does change C_l
+}
+
+// A run whose elevons step to delta_deg over tau in [0, 2] and hold, free to roll.
+std::vector<StepRecord> elevon_step(double delta_deg) {
+  CaseSpec spec = tiny_case(CouplingKind::kTrapezoidal);
+  spec.schedule.segments = {{SegmentKind::kRamp, 0.0, 2.0, 0.0, delta_deg, 0.0},
+                            {SegmentKind::kHold, 2.0, 100.0, delta_deg, delta_deg, 0.0}};
+  spec.time.tau_end = 5.0;
+  spec.time.inner_max_cycles = 8;
+  Simulation sim = Simulation::start(spec);
+  while (!sim.finished()) sim.physical_step();
+  return sim.state().history;
+}
+
+// testcase.md: a positive deflection is a positive rolling moment, which rolls the wing
+// starboard up (phi > 0); the deflection -delta is the mirror image, so the history is too.
+TEST(Simulation, ElevonStepRollsStarboardUpAndItsMirrorImageRollsPortUp) {
+  const std::vector<StepRecord> up = elevon_step(5.0);
+  const std::vector<StepRecord> down = elevon_step(-5.0);
+  ASSERT_EQ(up.size(), 11u);
+  ASSERT_EQ(down.size(), up.size());
+  EXPECT_GT(up[4].Cl, 0.0);  // tau = 2, the ramp's end
+  EXPECT_GT(up.back().phi_deg, 0.0);
+  EXPECT_GT(up.back().dphi_dtau, 0.0);
+  double scale = 0.0;
+  for (const StepRecord& r : up) scale = std::max(scale, std::abs(r.phi_deg));
+  ASSERT_GT(scale, 1e-3);
+  for (std::size_t n = 0; n < up.size(); ++n) {
+    SCOPED_TRACE("step " + std::to_string(n));
+    EXPECT_NEAR(down[n].phi_deg, -up[n].phi_deg, 1e-9 * scale);
+    EXPECT_NEAR(down[n].dphi_dtau, -up[n].dphi_dtau, 1e-9 * scale);
+    EXPECT_NEAR(down[n].Cl, -up[n].Cl, 1e-10);
+    EXPECT_NEAR(down[n].Cn, -up[n].Cn, 1e-10);
+    EXPECT_NEAR(down[n].CL, up[n].CL, 1e-10);
+    EXPECT_EQ(down[n].inner_cycles, up[n].inner_cycles);
+  }
+}
+
+}  // namespace
+}  // namespace rollsim::flow
