@@ -5,13 +5,9 @@
 # to 4 and 6 orders, as a markdown table. Usage: bench/run_steady_table.sh [PRESET ...]
 # (default: medium paper); OMP_NUM_THREADS sets the threads; results go to out/bench/steady/.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-rollsim=build/bin/rollsim
-[ -x "$rollsim" ] || { echo "build first: cmake --build build" >&2; exit 2; }
-presets=("$@")
-[ ${#presets[@]} -gt 0 ] || presets=(medium paper)
-out=out/bench/steady
-mkdir -p "$out"
+# shellcheck source=bench/bench_common.sh
+source "$(dirname "$0")/bench_common.sh"
+bench_setup out/bench/steady medium paper -- "$@"
 
 echo "| grid | phi | delta | C_L | C_D | C_l | breakdown port | breakdown starboard | cycles to 4 / 6 orders | wall to 4 / 6 orders [s] |"
 echo "|---|---|---|---|---|---|---|---|---|---|"

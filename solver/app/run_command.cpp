@@ -124,6 +124,9 @@ int run(const RunOptions& o) {
   io::CheckpointStore store(o.dir);
   const io::CheckpointMeta meta{to_json(spec).dump(), run_fingerprint(spec), o.run_id};
 
+  // A signal during the steady start stops the run after the start's checkpoint.
+  std::signal(SIGTERM, request_stop);
+  std::signal(SIGINT, request_stop);
   std::optional<int> resumed_from;
   flow::Simulation sim = start_or_resume(spec, o, store, resumed_from);
   const std::string csv = o.dir + "/history.csv";
@@ -146,17 +149,17 @@ int run(const RunOptions& o) {
   int checkpoints = 0;
   double checkpoint_s = 0.0;
   std::optional<double> first_checkpoint_s;
+  std::optional<int> checkpointed_step = resumed_from;
   const auto checkpoint = [&] {
+    if (checkpointed_step == sim.state().step) return;
+    checkpointed_step = sim.state().step;
     const Clock c;
     store.write(meta, sim.tau(), sim.state());
     checkpoint_s += c.seconds();
     ++checkpoints;
     if (!first_checkpoint_s) first_checkpoint_s = clock.seconds();
   };
-  if (!resumed_from) checkpoint();  // the steady start is worth keeping
-
-  std::signal(SIGTERM, request_stop);
-  std::signal(SIGINT, request_stop);
+  checkpoint();  // the steady start is worth keeping
   std::vector<double> snapshots = spec.output.snapshot_tau;
   const double dtau = spec.time.dtau;
   const int first_step = sim.state().step;
@@ -187,6 +190,8 @@ int run(const RunOptions& o) {
 
   const flow::StepRecord& last = sim.state().history.back();
   const double wall = clock.seconds();
+  const flow::StepCosts& costs = sim.costs();
+  const double cells = static_cast<double>(sim.state().U.size());
   const nlohmann::json summary = {
       {"case", spec.name},
       {"run_fingerprint", run_fingerprint(spec)},
@@ -201,6 +206,10 @@ int run(const RunOptions& o) {
       {"finished", !stopped},
       {"resumed_from_step", resumed_from ? nlohmann::json(*resumed_from) : nlohmann::json()},
       {"checkpoints", checkpoints},
+      {"inner_cycles_per_step", costs.steps > 0 ? double(costs.inner_cycles) / costs.steps : 0.0},
+      {"us_per_cell_step", costs.steps > 0 ? 1e6 * costs.step_s / costs.steps / cells : 0.0},
+      {"grid_motion_share", costs.step_s > 0.0 ? costs.grid_motion_s / costs.step_s : 0.0},
+      {"forces_share", costs.step_s > 0.0 ? costs.forces_s / costs.step_s : 0.0},
       {"checkpoint_s", checkpoint_s},
       {"checkpoint_share", wall > 0.0 ? checkpoint_s / wall : 0.0},
       {"first_checkpoint_s", first_checkpoint_s ? nlohmann::json(*first_checkpoint_s) : nullptr},

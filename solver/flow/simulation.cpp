@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "flow/simulation.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -14,6 +15,21 @@ namespace rollsim::flow {
 namespace {
 
 double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
+
+// Adds the seconds of its lifetime to `total`.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& total) : total_(total) {}
+  ScopedTimer(const ScopedTimer&) = delete;
+  ScopedTimer& operator=(const ScopedTimer&) = delete;
+  ~ScopedTimer() {
+    total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
 
 bool free_to_roll(CouplingKind c) {
   return c != CouplingKind::kPrescribed && c != CouplingKind::kFixed;
@@ -109,6 +125,7 @@ Array3<Vec3> Simulation::body_nodes() const {
 }
 
 const StepRecord& Simulation::physical_step() {
+  const ScopedTimer timer(costs_.step_s);
   const int step = state_.step + 1;
   const double tau = tau_of(step);
   const double dtau = spec_.time.dtau;
@@ -158,7 +175,11 @@ const StepRecord& Simulation::physical_step() {
 
   state_.roll = dynamics::advance(state_.roll, roll, f.Cl());
   accept(pose);
-  StepRecord r = record_of(f, pose);
+  StepRecord r;
+  {
+    const ScopedTimer timer(costs_.forces_s);
+    r = record_of(f, pose);
+  }
   r.step = step;
   r.tau = tau;
   r.phi_deg = degrees(roll.phi);
@@ -167,10 +188,13 @@ const StepRecord& Simulation::physical_step() {
   r.inner_residual = residual;
   r.inner_drop_orders = drop;
   state_.history.push_back(r);
+  ++costs_.steps;
+  costs_.inner_cycles += cycles;
   return state_.history.back();
 }
 
 void Simulation::move_grid(const GridPose& pose, const time::BackwardDifference& bdf) {
+  const ScopedTimer timer(costs_.grid_motion_s);
   Array3<Vec3> nodes;
   motion_.place(pose.phi, pose.delta_deg, nodes);
   swept_new_ = grid::swept_volumes(nodes_now_, nodes);
@@ -181,6 +205,7 @@ void Simulation::move_grid(const GridPose& pose, const time::BackwardDifference&
 }
 
 ForceCoefficients Simulation::forces(const GridPose& pose) {
+  const ScopedTimer timer(costs_.forces_s);
   FlowLevel& L = multigrid_->finest();
   // The state after the last coarse-grid correction, not the one of the last RK stage.
   bc::update_primitives_and_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);

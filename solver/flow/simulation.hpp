@@ -22,6 +22,15 @@
 
 namespace rollsim::flow {
 
+// Where the wall time of the physical steps went (the state never depends on it).
+struct StepCosts {
+  int steps = 0;
+  long inner_cycles = 0;
+  double step_s = 0.0;         // whole physical steps
+  double grid_motion_s = 0.0;  // placing the grid, metrics, swept volumes, coarse geometry
+  double forces_s = 0.0;       // force integration (every inner cycle) and breakdown detection
+};
+
 class Simulation {
  public:
   // A run from the steady solution at its initial attitude (motion.phi0_deg, the schedule's
@@ -42,6 +51,7 @@ class Simulation {
   bool finished() const { return state_.step >= steps_total_; }
   double tau() const { return tau_of(state_.step); }
   const SimulationState& state() const { return state_; }
+  const StepCosts& costs() const { return costs_; }
   const CaseSpec& spec() const { return spec_; }
   const FlowLevel& finest() const { return multigrid_->finest(); }
   const grid::CoGridTopology& topology() const { return body_.topology; }
@@ -66,6 +76,7 @@ class Simulation {
   std::optional<dynamics::RollIntegrator> integrator_;  // none for prescribed and fixed motion
   std::unique_ptr<time::Multigrid> multigrid_;
   int steps_total_ = 0;
+  StepCosts costs_;
 
   SimulationState state_;
   Array3<Vec3> nodes_now_;       // the grid at level n

@@ -206,6 +206,13 @@ std::string CheckpointStore::write(const CheckpointMeta& meta,
     }
     fs::remove(g.path);
   }
+  // Temporary files of writes that a kill interrupted: a run directory has one writer, so any
+  // temporary file but the one just renamed away is such a leftover.
+  std::error_code ignored;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir_, ignored)) {
+    if (e.path().filename().string().find(".tmp.") != std::string::npos)
+      fs::remove(e.path(), ignored);
+  }
   return path;
 }
 

@@ -389,6 +389,10 @@ TEST_F(RunDirectory, LeftoverTemporaryFilesAreNotCheckpoints) {
   ASSERT_TRUE(loaded.has_value());
   EXPECT_EQ(loaded->state.step, 2);
   EXPECT_TRUE(warnings_.empty());
+  // The next checkpoint clears them away.
+  write(5);
+  EXPECT_FALSE(std::filesystem::exists(checkpoint("step-00000003.h5.tmp.4242")));
+  EXPECT_FALSE(std::filesystem::exists(checkpoint("step-00000004.h5.tmp.77")));
 }
 
 TEST_F(RunDirectory, CheckpointOfAnotherCaseIsRefusedWithoutFallingBack) {

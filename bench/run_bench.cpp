@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: MIT
+// The cost of one physical step of a coupled run: microseconds per cell per step with the inner
+// iterations taken to 2 orders of residual drop (the C_l test off), while the elevons ramp and
+// the wing rolls (trapezoidal coupling, the grid moved in every inner cycle), the inner cycles a
+// step needs, and the shares of grid motion and of forces in the step; and the cost of writing
+// one checkpoint. Arguments: grid preset (0 coarse, 1 medium, 2 paper), threads.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "flow/simulation.hpp"
+#include "io/checkpoint.hpp"
+
+namespace rollsim::flow {
+namespace {
+
+const char* const kPresets[] = {"coarse", "medium", "paper"};
+
+CaseSpec ramp_case(int preset) {
+  CaseSpec spec;
+  spec.grid.preset = kPresets[preset];
+  // A start converged as far as the flow at tau = 0 matters for the cost of a step.
+  spec.steady.residual_drop = 3.0;
+  spec.time.inner_residual_drop = 2.0;
+  spec.time.inner_cl_change = 0.0;
+  spec.time.inner_max_cycles = 100;
+  spec.schedule.preset = "custom";
+  spec.schedule.segments = {{SegmentKind::kRamp, 0.0, 25.0, 0.0, 5.0, 0.0},
+                            {SegmentKind::kHold, 25.0, 1000.0, 5.0, 5.0, 0.0}};
+  return spec;
+}
+
+// One run per preset, started on first use and a few steps into the ramp.
+Simulation& simulation(int preset) {
+  static std::map<int, std::unique_ptr<Simulation>> runs;
+  auto& run = runs[preset];
+  if (!run) {
+    run = std::make_unique<Simulation>(Simulation::start(ramp_case(preset)));
+    for (int n = 0; n < 4; ++n) run->physical_step();
+  }
+  return *run;
+}
+
+void BM_PhysicalStep(benchmark::State& state) {
+  const int preset = static_cast<int>(state.range(0));
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  Simulation& sim = simulation(preset);
+  const StepCosts before = sim.costs();
+  for (auto _ : state) benchmark::DoNotOptimize(sim.physical_step());
+  const StepCosts& after = sim.costs();
+  const double steps = after.steps - before.steps;
+  const double step_s = after.step_s - before.step_s;
+  const double cells = static_cast<double>(sim.state().U.size());
+  state.counters["cells"] = cells;
+  state.counters["us_per_cell_step"] = step_s * 1e6 / (steps * cells);
+  state.counters["inner_cycles"] = (after.inner_cycles - before.inner_cycles) / steps;
+  state.counters["us_per_cell_cycle"] =
+      step_s * 1e6 / (static_cast<double>(after.inner_cycles - before.inner_cycles) * cells);
+  state.counters["grid_motion_share"] = (after.grid_motion_s - before.grid_motion_s) / step_s;
+  state.counters["forces_share"] = (after.forces_s - before.forces_s) / step_s;
+}
+BENCHMARK(BM_PhysicalStep)
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
+    ->Iterations(4)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+void BM_CheckpointWrite(benchmark::State& state) {
+  const int preset = static_cast<int>(state.range(0));
+  Simulation& sim = simulation(preset);
+  const std::string dir = std::filesystem::temp_directory_path() / "rollsim_checkpoint_bench";
+  io::CheckpointStore store(dir);
+  const io::CheckpointMeta meta{"{}", "bench", "bench"};
+  for (auto _ : state) store.write(meta, sim.tau(), sim.state());
+  std::filesystem::remove_all(dir);
+  state.counters["MB"] =
+      static_cast<double>(sim.state().U.size()) * 2 * sizeof(Cons) / (1024.0 * 1024.0);
+}
+BENCHMARK(BM_CheckpointWrite)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace rollsim::flow
+
+BENCHMARK_MAIN();
