@@ -6,8 +6,10 @@
 
 #include <cfenv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -504,6 +506,32 @@ TEST_F(CaseSchema, HasTheParsersRanges) {
                     elements[n]);
     }
   }
+}
+
+}  // namespace
+}  // namespace rollsim
+
+namespace rollsim {
+namespace {
+
+// The bundled case files are cases: they parse, and they say what their names promise.
+TEST(StudyCases, EveryBundledCaseParses) {
+  const std::filesystem::path dir = std::filesystem::path(ROLLSIM_SOURCE_DIR) / "studies/cases";
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".json") continue;
+    SCOPED_TRACE(entry.path().string());
+    std::ifstream in(entry.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const CaseSpec spec = parse_case_text(text);
+    EXPECT_EQ(spec.grid.preset, entry.path().stem().string());
+    EXPECT_EQ(spec.schedule.preset, "paper");
+    EXPECT_EQ(spec.numerics.dissipation.vis4, 2.0);
+    EXPECT_EQ(spec.motion.coupling, CouplingKind::kTrapezoidal);
+    EXPECT_EQ(spec.time.tau_end, 400.0);
+    ++files;
+  }
+  EXPECT_EQ(files, 3);
 }
 
 }  // namespace
