@@ -107,7 +107,7 @@ Simulation::Simulation(const CaseSpec& spec, grid::CoGrid body, SimulationState 
                       flux::make_scheme(spec_.numerics, 0),
                       gas,
                       free_stream_state(spec_.flow.mach, spec_.flow.alpha_deg, 0.0, gas));
-  set_interior_state(fine, state_.U, "resume");
+  set_interior_state(fine, state_.U, "simulation state");
   volume_now_ = fine.block.metrics.volume;
   multigrid_ = time::make_multigrid(std::move(fine), spec_.numerics);
   if (state_.step > 0) {
@@ -135,44 +135,15 @@ const StepRecord& Simulation::physical_step() {
       time::physical_source(bdf, dtau, volume_now_, state_.U, volume_prev_, state_.U_prev);
   multigrid_->set_physical_rate(bdf.c_new / dtau);
 
-  const bool strong = integrator_ && integrator_->strongly_coupled();
   dynamics::RollState roll = integrator_ ? integrator_->predict(state_.roll, dtau)
                                          : dynamics::prescribed_state(spec_.motion, tau);
   GridPose pose{roll.phi, schedule_.delta_deg(tau)};
   move_grid(pose, bdf);
-
-  const TimeSettings& t = spec_.time;
-  ForceCoefficients f;
-  double first = 0.0;
-  double residual = 0.0;
-  double drop = 0.0;
-  double cl_before = std::numeric_limits<double>::quiet_NaN();
-  int cycles = 0;
-  while (true) {
-    residual = multigrid_->cycle();
-    ++cycles;
-    if (!std::isfinite(residual)) {
-      throw std::runtime_error("step " + std::to_string(step) +
-                               ": the inner residual is not finite at cycle " +
-                               std::to_string(cycles) + " (lower time.dtau or numerics.cfl?)");
-    }
-    if (cycles == 1) first = residual;
-    f = forces(pose);
-    if (strong) roll = integrator_->update(state_.roll, f.Cl(), dtau);
-    drop = first > 0.0 && residual > 0.0 ? std::log10(first / residual) : 0.0;
-    const bool settled = std::abs(f.Cl() - cl_before) < t.inner_cl_change;
-    if (residual == 0.0 || drop >= t.inner_residual_drop || settled ||
-        cycles >= t.inner_max_cycles) {
-      break;
-    }
-    cl_before = f.Cl();
-    if (strong) {
-      pose.phi = roll.phi;
-      move_grid(pose, bdf);
-    }
+  const InnerOutcome inner = converge_step(step, bdf, roll, pose);
+  const ForceCoefficients& f = inner.forces;
+  if (integrator_ && !integrator_->strongly_coupled()) {
+    roll = integrator_->update(state_.roll, f.Cl(), dtau);
   }
-  if (integrator_ && !strong) roll = integrator_->update(state_.roll, f.Cl(), dtau);
-
   state_.roll = dynamics::advance(state_.roll, roll, f.Cl());
   accept(pose);
   StepRecord r;
@@ -184,13 +155,49 @@ const StepRecord& Simulation::physical_step() {
   r.tau = tau;
   r.phi_deg = degrees(roll.phi);
   r.dphi_dtau = roll.rate;
-  r.inner_cycles = cycles;
-  r.inner_residual = residual;
-  r.inner_drop_orders = drop;
+  r.inner_cycles = inner.cycles;
+  r.inner_residual = inner.residual;
+  r.inner_drop_orders = inner.drop_orders;
   state_.history.push_back(r);
   ++costs_.steps;
-  costs_.inner_cycles += cycles;
+  costs_.inner_cycles += inner.cycles;
   return state_.history.back();
+}
+
+Simulation::InnerOutcome Simulation::converge_step(int step,
+                                                   const time::BackwardDifference& bdf,
+                                                   dynamics::RollState& roll,
+                                                   GridPose& pose) {
+  const TimeSettings& t = spec_.time;
+  InnerOutcome out;
+  double first = 0.0;
+  double cl_before = std::numeric_limits<double>::quiet_NaN();
+  const bool strong = integrator_ && integrator_->strongly_coupled();
+  const double dtau = t.dtau;
+  while (true) {
+    out.residual = multigrid_->cycle();
+    ++out.cycles;
+    if (!std::isfinite(out.residual)) {
+      throw std::runtime_error("step " + std::to_string(step) +
+                               ": the inner residual is not finite at cycle " +
+                               std::to_string(out.cycles) + " (lower time.dtau or numerics.cfl?)");
+    }
+    if (out.cycles == 1) first = out.residual;
+    out.forces = forces(pose);
+    const double cl = out.forces.Cl();
+    if (strong) roll = integrator_->update(state_.roll, cl, dtau);
+    out.drop_orders = first > 0.0 && out.residual > 0.0 ? std::log10(first / out.residual) : 0.0;
+    const bool settled = std::abs(cl - cl_before) < t.inner_cl_change;
+    if (out.residual == 0.0 || out.drop_orders >= t.inner_residual_drop || settled ||
+        out.cycles >= t.inner_max_cycles) {
+      return out;
+    }
+    cl_before = cl;
+    if (strong) {
+      pose.phi = roll.phi;
+      move_grid(pose, bdf);
+    }
+  }
 }
 
 void Simulation::move_grid(const GridPose& pose, const time::BackwardDifference& bdf) {

@@ -61,7 +61,21 @@ class Simulation {
  private:
   Simulation(const CaseSpec& spec, grid::CoGrid body, SimulationState state);
 
+  struct InnerOutcome {
+    ForceCoefficients forces;  // of the last cycle
+    int cycles = 0;
+    double residual = 0.0;     // of the last cycle
+    double drop_orders = 0.0;  // log10(first / last residual)
+  };
+
   double tau_of(int step) const { return step * spec_.time.dtau; }
+  // The pseudo-time cycles of step `step` on the grid at `pose`, until the inner residual has
+  // dropped enough, C_l has settled, or the cycles run out; the strong couplings update `roll`
+  // and move the grid (`pose`) after every cycle.
+  InnerOutcome converge_step(int step,
+                             const time::BackwardDifference& bdf,
+                             dynamics::RollState& roll,
+                             GridPose& pose);
   // Puts the finest level's grid at `pose` for the step from level n: nodes, metrics and the
   // face speeds of the GCL from the swept volumes; the coarse levels follow.
   void move_grid(const GridPose& pose, const time::BackwardDifference& bdf);
