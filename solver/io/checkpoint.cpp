@@ -129,7 +129,8 @@ void write_checkpoint(const std::string& path,
     f.write_attribute("/", "build", std::string(kBuild));
     f.create_group("/flow");
     write_cons_dataset(f, "/flow/U", state.U);
-    write_cons_dataset(f, "/flow/U_prev", state.U_prev);
+    // No level n - 1 at the start: the dataset is left out.
+    if (state.U_prev.size() != 0) write_cons_dataset(f, "/flow/U_prev", state.U_prev);
     const dynamics::RollHistory& roll = state.roll;
     f.create_group("/roll");
     write_vector(f, "/roll/state", {roll.state.phi, roll.state.rate, roll.cl}, kRollComponents);
@@ -163,8 +164,8 @@ Checkpoint read_checkpoint(const std::string& path) {
   s.step = static_cast<int>(step);
 
   s.U = read_cons_dataset(f, "/flow/U");
-  s.U_prev = read_cons_dataset(f, "/flow/U_prev");
-  if (s.U_prev.size() != 0 &&
+  if (s.step > 0) s.U_prev = read_cons_dataset(f, "/flow/U_prev");
+  if (s.step > 0 &&
       (s.U_prev.ni() != s.U.ni() || s.U_prev.nj() != s.U.nj() || s.U_prev.nk() != s.U.nk())) {
     throw std::runtime_error(path + ": /flow/U_prev and /flow/U differ in shape");
   }

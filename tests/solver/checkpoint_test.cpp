@@ -126,7 +126,7 @@ static_assert(sizeof(Cons) == 5 * sizeof(double), "Cons is five doubles with no 
 
 bool same_cells(const Array3<Cons>& a, const Array3<Cons>& b) {
   return a.ni() == b.ni() && a.nj() == b.nj() && a.nk() == b.nk() &&
-         std::memcmp(a.data(), b.data(), a.size() * sizeof(Cons)) == 0;
+         (a.size() == 0 || std::memcmp(a.data(), b.data(), a.size() * sizeof(Cons)) == 0);
 }
 
 void expect_bitwise_equal(const SimulationState& read, const SimulationState& written) {

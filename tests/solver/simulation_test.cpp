@@ -31,7 +31,7 @@ CaseSpec tiny_case(CouplingKind coupling) {
 
 bool bitwise_equal(const Array3<Cons>& a, const Array3<Cons>& b) {
   return a.ni() == b.ni() && a.nj() == b.nj() && a.nk() == b.nk() &&
-         std::memcmp(a.data(), b.data(), a.size() * sizeof(Cons)) == 0;
+         (a.size() == 0 || std::memcmp(a.data(), b.data(), a.size() * sizeof(Cons)) == 0);
 }
 
 class Restart : public ::testing::TestWithParam<CouplingKind> {};
