@@ -213,8 +213,9 @@ std::string exact_text(double value) {
 }
 
 TEST(Checkpoint, H5pyReadsItWithoutRollsim) {
+  // scripts/setup installs python3-h5py: without it the setup is broken, not the test optional.
   if (std::system("/usr/bin/python3 -c 'import h5py' 2>/dev/null") != 0) {
-    GTEST_SKIP() << "/usr/bin/python3 has no h5py";
+    FAIL() << "/usr/bin/python3 has no h5py (scripts/setup installs python3-h5py)";
   }
   const ScratchDirectory dir;
   const std::string path = dir.file("h5py.h5");
@@ -238,7 +239,9 @@ assert math.isnan(f["history/breakdown_port_x"][1])
 }
 
 TEST(Checkpoint, H5dumpReadsIt) {
-  if (std::system("command -v h5dump >/dev/null") != 0) GTEST_SKIP() << "no h5dump";
+  if (std::system("command -v h5dump >/dev/null") != 0) {
+    FAIL() << "no h5dump (scripts/setup installs hdf5-tools)";
+  }
   const ScratchDirectory dir;
   const std::string path = dir.file("h5dump.h5");
   write_checkpoint(path, kMeta, 0.1, synthetic_state(1, 15));
