@@ -15,6 +15,7 @@ add_custom_command(
   COMMENT "Embedding the SQL migrations")
 
 add_library(rollsim_store
+  database_store.cpp
   db.cpp
   events.cpp
   job_queue.cpp
@@ -37,4 +38,5 @@ add_executable(rollsim-server
 )
 target_link_libraries(rollsim-server PRIVATE rollsim_store PkgConfig::HTTPLIB CLI11::CLI11
                       rollsim_warnings)
-target_compile_definitions(rollsim-server PRIVATE ROLLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(rollsim-server PRIVATE ROLLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           ROLLSIM_VERSION="${PROJECT_VERSION}")

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string_view>
 
+#include "case/case_json.hpp"
 #include "events.hpp"
 #include "json_or_null.hpp"
 
@@ -108,6 +109,27 @@ class Members {
   std::string at_;
 };
 
+json damping_json(const flow::RollDamping& d) {
+  json fit = nullptr;
+  if (d.free_decay_fit) {
+    const dynamics::DampedFit& f = *d.free_decay_fit;
+    fit = {{"phi_eq_deg", f.phi_eq_deg},
+           {"amplitude_deg", f.amplitude_deg},
+           {"frequency", f.frequency},
+           {"damping", f.damping},
+           {"r_squared", f.r_squared},
+           {"damping_stderr", f.damping_stderr}};
+  }
+  return {{"clp", d.clp},
+          {"cl0", d.cl0},
+          {"cl_phi", d.cl_phi},
+          {"r_squared", d.r_squared},
+          {"samples", d.samples},
+          {"predicted_frequency", json_or_null(d.predicted_frequency)},
+          {"clp_free_decay", json_or_null(d.clp_free_decay)},
+          {"free_decay_fit", fit}};
+}
+
 std::string element_path(const std::string& at, std::size_t i) {
   return at + "[" + std::to_string(i) + "]";
 }
@@ -138,6 +160,8 @@ bool ResultStore::discard_after(const Lease& lease, int step) {
   h.bind(1, lease.run_id).bind(2, step).run();
   Statement c(db_, "DELETE FROM checkpoints WHERE run_id = ? AND step > ?");
   c.bind(1, lease.run_id).bind(2, step).run();
+  Statement p(db_, "DELETE FROM database_points WHERE run_id = ? AND item > ?");
+  p.bind(1, lease.run_id).bind(2, step).run();
   Statement r(db_,
               "UPDATE runs SET step = coalesce((SELECT max(step) FROM history WHERE run_id = ?1), "
               "0), tau = coalesce((SELECT tau FROM history WHERE run_id = ?1 ORDER BY step DESC "
@@ -181,6 +205,13 @@ bool ResultStore::report_retryable(const Lease& lease,
     }
     stored.reset();
   }
+  // A point is computed once per lease, so a stored item is this report's own, applied before.
+  Statement stored_point(db_, "SELECT 1 FROM database_points WHERE run_id = ? AND item = ?");
+  for (const DatabasePointRow& p : report.points) {
+    stored_point.bind(1, lease.run_id).bind(2, p.item);
+    if (!stored_point.step()) fresh.points.push_back(p);
+    stored_point.reset();
+  }
   if (report.checkpoint) {
     const CheckpointRow& c = *report.checkpoint;
     Statement registered(db_,
@@ -212,6 +243,19 @@ void ResultStore::apply_report(const Lease& lease, const ProgressReport& report,
     row.bind(15, r.breakdown_starboard_x);
     row.run();
     row.reset();
+  }
+  Statement point(
+      db_,
+      "INSERT INTO database_points (run_id, item, sweep, delta_deg, phi_deg, CL_lift, "
+      "CD, CY, Cl_roll, Cm, Cn, cycles, residual_drop_orders, converged, "
+      "breakdown_port_x, breakdown_starboard_x) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  for (const DatabasePointRow& p : report.points) {
+    point.bind(1, lease.run_id).bind(2, p.item).bind(3, p.sweep).bind(4, p.delta_deg);
+    point.bind(5, p.phi_deg).bind(6, p.CL).bind(7, p.CD).bind(8, p.CY).bind(9, p.Cl);
+    point.bind(10, p.Cm).bind(11, p.Cn).bind(12, p.cycles).bind(13, p.residual_drop_orders);
+    point.bind(14, p.converged ? 1 : 0).bind(15, p.breakdown_port_x);
+    point.bind(16, p.breakdown_starboard_x).run();
+    point.reset();
   }
   const double now = now_s();
   const std::optional<std::int64_t> study_id = study_of_run(db_, lease.run_id);
@@ -256,6 +300,25 @@ void ResultStore::apply_report(const Lease& lease, const ProgressReport& report,
                   {"delta_deg", last.delta_deg},
                   {"eta_s", json_or_null(report.eta_s)},
                   {"rows", report.rows.size()}});
+  } else if (!report.points.empty()) {
+    // A database run's progress: its steps are the items done.
+    const DatabasePointRow& last = report.points.back();
+    Statement u(db_,
+                "UPDATE runs SET step = ?, phi_deg = ?, eta_s = ?, lease_expires = ?, "
+                "updated_at = ? WHERE id = ?");
+    u.bind(1, last.item).bind(2, last.phi_deg).bind(3, report.eta_s).bind(4, now + lease_s);
+    u.bind(5, now).bind(6, lease.run_id).run();
+    append_event(db_,
+                 "run.progress",
+                 study_id,
+                 lease.run_id,
+                 {{"step", last.item},
+                  {"sweep", last.sweep},
+                  {"phi_deg", last.phi_deg},
+                  {"delta_deg", last.delta_deg},
+                  {"Cl", last.Cl},
+                  {"eta_s", json_or_null(report.eta_s)},
+                  {"points", report.points.size()}});
   } else {
     Statement u(db_, "UPDATE runs SET lease_expires = ? WHERE id = ?");
     u.bind(1, now + lease_s).bind(2, lease.run_id).run();
@@ -305,6 +368,69 @@ bool ResultStore::complete(const Lease& lease, const std::vector<OutcomeRow>& ou
       db_, "run.succeeded", study_of_run(db_, lease.run_id), lease.run_id, {{"outcomes", summary}});
   t.commit();
   return true;
+}
+
+std::optional<std::int64_t> ResultStore::complete_database(const Lease& lease,
+                                                           const flow::AeroDatabase& database,
+                                                           const std::string& path,
+                                                           const std::string& sha256) {
+  const nlohmann::json table = rollsim::to_json(flow::table_of(database));
+  const nlohmann::json damping = damping_json(*database.damping);
+  Transaction t(db_);
+  if (!lease_holds(db_, lease)) return std::nullopt;
+  const double now = now_s();
+  Statement d(db_,
+              "INSERT INTO databases (run_id, alpha_deg, mach, table_json, damping_json, path, "
+              "sha256, created_at) VALUES (?,?,?,?,?,?,?,?) ON CONFLICT (run_id) DO UPDATE SET "
+              "alpha_deg = excluded.alpha_deg, mach = excluded.mach, table_json = "
+              "excluded.table_json, damping_json = excluded.damping_json, path = excluded.path, "
+              "sha256 = excluded.sha256, created_at = excluded.created_at RETURNING id");
+  d.bind(1, lease.run_id).bind(2, database.alpha_deg).bind(3, database.mach);
+  d.bind(4, table.dump()).bind(5, damping.dump()).bind(6, path).bind(7, sha256).bind(8, now);
+  d.step();
+  const std::int64_t id = d.int64(0);
+  d.reset();
+  Statement s(db_,
+              "UPDATE runs SET state = 'succeeded', outcome = 'database', step = steps_total, "
+              "lease_token = NULL, "
+              "lease_expires = NULL, eta_s = 0, finished_at = ?1, updated_at = ?1 WHERE id = ?2");
+  s.bind(1, now).bind(2, lease.run_id).run();
+  Statement a(db_, "UPDATE attempts SET ended_at = ?, result = 'succeeded' WHERE lease_token = ?");
+  a.bind(1, now).bind(2, lease.token).run();
+  append_event(db_,
+               "run.succeeded",
+               study_of_run(db_, lease.run_id),
+               lease.run_id,
+               {{"database", id}, {"clp", database.damping->clp}});
+  t.commit();
+  return id;
+}
+
+std::vector<DatabasePointRow> ResultStore::database_points(std::int64_t run_id) {
+  Statement s(db_,
+              "SELECT item, sweep, delta_deg, phi_deg, CL_lift, CD, CY, Cl_roll, Cm, Cn, cycles, "
+              "residual_drop_orders, converged, breakdown_port_x, breakdown_starboard_x FROM "
+              "database_points WHERE run_id = ? ORDER BY item");
+  s.bind(1, run_id);
+  std::vector<DatabasePointRow> out;
+  while (s.step()) {
+    out.push_back({static_cast<int>(s.int64(0)),
+                   s.text(1),
+                   s.real(2),
+                   s.real(3),
+                   s.real(4),
+                   s.real(5),
+                   s.real(6),
+                   s.real(7),
+                   s.real(8),
+                   s.real(9),
+                   static_cast<int>(s.int64(10)),
+                   s.real(11),
+                   s.int64(12) == 1,
+                   s.opt_real(13),
+                   s.opt_real(14)});
+  }
+  return out;
 }
 
 void ResultStore::replace_outcomes(std::int64_t run_id, const std::vector<OutcomeRow>& outcomes) {
@@ -404,10 +530,49 @@ nlohmann::json to_json(const flow::StepRecord& r) {
           {"breakdown_starboard_x", json_or_null(r.breakdown_starboard_x)}};
 }
 
+DatabasePointRow point_row(int item, const flow::DatabasePoint& p) {
+  return {item,
+          p.up ? "up" : "down",
+          p.delta_deg,
+          p.phi_deg,
+          p.forces.CL,
+          p.forces.CD,
+          p.forces.CY,
+          p.forces.Cl(),
+          p.forces.Cm(),
+          p.forces.Cn(),
+          p.cycles,
+          p.residual_drop_orders,
+          p.converged,
+          p.breakdown_port_x,
+          p.breakdown_starboard_x};
+}
+
+json to_json(const DatabasePointRow& p) {
+  return {{"item", p.item},
+          {"sweep", p.sweep},
+          {"delta_deg", p.delta_deg},
+          {"phi_deg", p.phi_deg},
+          {"CL", p.CL},
+          {"CD", p.CD},
+          {"CY", p.CY},
+          {"Cl", p.Cl},
+          {"Cm", p.Cm},
+          {"Cn", p.Cn},
+          {"cycles", p.cycles},
+          {"residual_drop_orders", p.residual_drop_orders},
+          {"converged", p.converged},
+          {"breakdown_port_x", json_or_null(p.breakdown_port_x)},
+          {"breakdown_starboard_x", json_or_null(p.breakdown_starboard_x)}};
+}
+
 json to_json(const ProgressReport& p) {
   json rows = json::array();
   for (const flow::StepRecord& r : p.rows) rows.push_back(to_json(r));
+  json points = json::array();
+  for (const DatabasePointRow& r : p.points) points.push_back(to_json(r));
   return {{"rows", rows},
+          {"points", points},
           {"checkpoint", p.checkpoint ? to_json(*p.checkpoint) : json()},
           {"checkpoint_steps_on_disk", p.checkpoint_steps_on_disk},
           {"eta_s", json_or_null(p.eta_s)}};
@@ -486,8 +651,56 @@ void from_json(const json& j, flow::StepRecord& r, const std::string& at) {
   r.breakdown_starboard_x = m.optional_number("breakdown_starboard_x");
 }
 
+void from_json(const json& j, DatabasePointRow& p, const std::string& at) {
+  const Members m(j,
+                  at,
+                  {"item",
+                   "sweep",
+                   "delta_deg",
+                   "phi_deg",
+                   "CL",
+                   "CD",
+                   "CY",
+                   "Cl",
+                   "Cm",
+                   "Cn",
+                   "cycles",
+                   "residual_drop_orders",
+                   "converged",
+                   "breakdown_port_x",
+                   "breakdown_starboard_x"});
+  p.item = m.integer("item");
+  p.sweep = m.text("sweep");
+  if (p.sweep != "up" && p.sweep != "down")
+    throw JsonFieldError(m.path("sweep"), "must be up or down");
+  p.delta_deg = m.number("delta_deg");
+  p.phi_deg = m.number("phi_deg");
+  p.CL = m.number("CL");
+  p.CD = m.number("CD");
+  p.CY = m.number("CY");
+  p.Cl = m.number("Cl");
+  p.Cm = m.number("Cm");
+  p.Cn = m.number("Cn");
+  p.cycles = m.integer("cycles");
+  p.residual_drop_orders = m.number("residual_drop_orders");
+  const json& converged = m.any("converged");
+  if (!converged.is_boolean()) throw JsonFieldError(m.path("converged"), "must be true or false");
+  p.converged = converged.get<bool>();
+  p.breakdown_port_x = m.optional_number("breakdown_port_x");
+  p.breakdown_starboard_x = m.optional_number("breakdown_starboard_x");
+}
+
 void from_json(const json& j, ProgressReport& p, const std::string& at) {
-  const Members m(j, at, {"rows", "checkpoint", "checkpoint_steps_on_disk", "eta_s"});
+  const Members m(j, at, {"rows", "points", "checkpoint", "checkpoint_steps_on_disk", "eta_s"});
+  // Only a database run has points: the member may be left out.
+  p.points.clear();
+  if (j.contains("points")) {
+    const json& points = m.array("points");
+    p.points.assign(points.size(), {});
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      from_json(points[i], p.points[i], element_path(m.path("points"), i));
+    }
+  }
   const json& rows = m.array("rows");
   p.rows.assign(rows.size(), {});
   for (std::size_t i = 0; i < rows.size(); ++i) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "db.hpp"
+#include "flow/aero_database.hpp"
 #include "flow/simulation_state.hpp"
 #include "job_queue.hpp"
 
@@ -43,9 +44,33 @@ struct OutcomeRow {
   std::string rule;
 };
 
+// A steady point of a database run (flow::DatabasePoint as the store keeps it).
+struct DatabasePointRow {
+  int item = 0;       // 1, 2, ... in the order computed
+  std::string sweep;  // "up" | "down"
+  double delta_deg = 0.0;
+  double phi_deg = 0.0;
+  double CL = 0.0;
+  double CD = 0.0;
+  double CY = 0.0;  // wind axes
+  double Cl = 0.0;
+  double Cm = 0.0;
+  double Cn = 0.0;
+  int cycles = 0;
+  double residual_drop_orders = 0.0;
+  bool converged = false;
+  std::optional<double> breakdown_port_x;
+  std::optional<double> breakdown_starboard_x;
+
+  bool operator==(const DatabasePointRow&) const = default;
+};
+
+DatabasePointRow point_row(int item, const flow::DatabasePoint& point);
+
 // What a worker reports between checkpoints.
 struct ProgressReport {
   std::vector<flow::StepRecord> rows;         // the steps since the last report, in order
+  std::vector<DatabasePointRow> points;       // a database run's points since the last report
   std::optional<CheckpointRow> checkpoint;    // a checkpoint file now in place
   std::vector<int> checkpoint_steps_on_disk;  // with a checkpoint: the generations kept
   std::optional<double> eta_s;
@@ -78,6 +103,13 @@ class ResultStore {
   bool report_retryable(const Lease& lease, const ProgressReport& report, double lease_s);
   // The run's end: outcomes (replacing any earlier), `succeeded`, the lease ended.
   bool complete(const Lease& lease, const std::vector<OutcomeRow>& outcomes);
+  // A database run's end: the database in its HDF5 file `path` (with this SHA-256) registered
+  // under a new id with its table and damping, `succeeded`, the lease ended. Returns the id,
+  // nullopt if the lease is gone.
+  std::optional<std::int64_t> complete_database(const Lease& lease,
+                                                const flow::AeroDatabase& database,
+                                                const std::string& path,
+                                                const std::string& sha256);
   // Replaces the outcomes of a run (a re-classification of its stored history).
   void replace_outcomes(std::int64_t run_id, const std::vector<OutcomeRow>& outcomes);
 
@@ -85,6 +117,7 @@ class ResultStore {
   // Newest first.
   std::vector<CheckpointRow> checkpoints(std::int64_t run_id);
   std::vector<OutcomeRow> outcomes(std::int64_t run_id);
+  std::vector<DatabasePointRow> database_points(std::int64_t run_id);
 
  private:
   void insert_outcomes(std::int64_t run_id, const std::vector<OutcomeRow>& outcomes);
@@ -113,17 +146,19 @@ class JsonFieldError : public std::invalid_argument {
 nlohmann::json to_json(const CheckpointRow& c);
 nlohmann::json to_json(const OutcomeRow& o);
 nlohmann::json to_json(const flow::StepRecord& r);
+nlohmann::json to_json(const DatabasePointRow& p);
 // What a remote worker sends: the rows as to_json(StepRecord), checkpoint null when none.
 nlohmann::json to_json(const ProgressReport& p);
 
 // The inverses, for what travels over the REST API: from_json(to_json(x)) == x bit for bit
 // (nlohmann writes doubles in the shortest form that reads back exactly). Strict: every member
 // there with its type, null only where to_json writes null for "none", no member unknown (a
-// misspelt or newer one would be dropped without a word). Throws JsonFieldError with the path
-// below `at`.
+// misspelt or newer one would be dropped without a word); a report may leave out its points.
+// Throws JsonFieldError with the path below `at`.
 void from_json(const nlohmann::json& j, CheckpointRow& c, const std::string& at = "");
 void from_json(const nlohmann::json& j, OutcomeRow& o, const std::string& at = "");
 void from_json(const nlohmann::json& j, flow::StepRecord& r, const std::string& at = "");
+void from_json(const nlohmann::json& j, DatabasePointRow& p, const std::string& at = "");
 void from_json(const nlohmann::json& j, ProgressReport& p, const std::string& at = "");
 
 }  // namespace rollsim::server

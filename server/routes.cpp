@@ -18,9 +18,11 @@
 
 #include "api_error.hpp"
 #include "case/case_json.hpp"
+#include "database_store.hpp"
 #include "db.hpp"
 #include "events.hpp"
 #include "http_service.hpp"
+#include "io/aero_database_hdf5.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/history_file.hpp"
@@ -126,6 +128,23 @@ void check_query(const httplib::Request& req, const Route& route) {
 std::optional<std::string> text_param(const httplib::Request& req, const std::string& key) {
   if (!req.has_param(key.c_str())) return std::nullopt;
   return req.get_param_value(key.c_str());
+}
+
+std::optional<double> number_param(const httplib::Request& req, const std::string& key) {
+  const std::optional<std::string> text = text_param(req, key);
+  if (!text) return std::nullopt;
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(*text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text->size() || !std::isfinite(v)) {
+    throw ApiError(
+        400, "Invalid query parameter", key + " must be a number", {{key, "not a number"}});
+  }
+  return v;
 }
 
 std::optional<std::int64_t> int_param(const httplib::Request& req,
@@ -246,6 +265,7 @@ struct HttpService::Impl {
 
   void add_routes();
   void add_snapshot_routes();
+  void add_database_routes();
   void add_worker_routes();
   void register_routes();
   json openapi() const;
@@ -295,7 +315,10 @@ void HttpService::Impl::add_routes() {
        [this, db](const httplib::Request& req, httplib::Response& res) {
          Study study;
          try {
-           study = expand_study_text(req.body);
+           study = expand_study_text(req.body, [&db](int id) {
+             auto d = db();
+             return DatabaseStore(*d).table(id);
+           });
          } catch (const StudyError& e) {
            throw ApiError(422, "Invalid study", e.what(), e.problems());
          }
@@ -633,19 +656,7 @@ void HttpService::Impl::add_snapshot_routes() {
        [db, snapshots_of](const httplib::Request& req, httplib::Response& res) {
          auto d = db();
          require_run(*d, req);
-         std::optional<double> tau;
-         if (const std::optional<std::string> text = text_param(req, "tau")) {
-           std::size_t used = 0;
-           try {
-             tau = std::stod(*text, &used);
-           } catch (const std::exception&) {
-             used = 0;
-           }
-           if (used == 0 || used != text->size()) {
-             throw ApiError(
-                 400, "Invalid query parameter", "tau must be a number", {{"tau", "not a number"}});
-           }
-         }
+         const std::optional<double> tau = number_param(req, "tau");
          const std::optional<SnapshotFile> snapshot = find_snapshot(snapshots_of(req), tau);
          if (!snapshot && tau) {
            throw ApiError(404,
@@ -771,7 +782,139 @@ class UploadSlot {
   std::string path_;
 };
 
+// The lease of an upload, whose body is the file: the token is in its header.
+Lease upload_lease(const httplib::Request& req) {
+  const Lease lease{id_of(req), req.get_header_value(std::string(kLeaseHeader).c_str())};
+  if (lease.token.empty()) {
+    throw ApiError(400,
+                   "Missing header",
+                   std::string(kLeaseHeader) + ": the lease token is required",
+                   {{std::string(kLeaseHeader), "required"}});
+  }
+  return lease;
+}
+
+std::string upload_sha256(const httplib::Request& req) {
+  const std::string sha = req.get_header_value(std::string(kShaHeader).c_str());
+  if (!is_sha256_hex(sha)) {
+    throw ApiError(400,
+                   "Invalid header",
+                   std::string(kShaHeader) + ": must be 64 lower-case hex digits",
+                   {{std::string(kShaHeader), "not a SHA-256"}});
+  }
+  return sha;
+}
+
+// An upload's body written to `path` atomically, its SHA-256 checked; returns its bytes.
+std::int64_t receive_file(httplib::Response& res,
+                          const httplib::ContentReader& read,
+                          const std::string& path,
+                          const std::string& sha,
+                          Uploads& uploads,
+                          std::int64_t limit) {
+  make_directories(std::filesystem::path(path).parent_path());
+  const UploadSlot slot(uploads, path);
+  std::int64_t bytes = 0;
+  io::write_atomically(path, [&](const std::string& temporary) {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    const bool complete = read([&](const char* data, std::size_t size) {
+      out.write(data, static_cast<std::streamsize>(size));
+      bytes += static_cast<std::int64_t>(size);
+      return static_cast<bool>(out);
+    });
+    out.close();
+    if (!out) throw std::runtime_error(temporary + ": cannot write the upload");
+    if (!complete) {
+      throw res.status == 413
+          ? ApiError(413,
+                     "Payload too large",
+                     "an upload may have at most " + std::to_string(limit) + " bytes")
+          : ApiError(400, "Incomplete body", "the upload ended before its Content-Length");
+    }
+    if (io::sha256_file_hex(temporary) != sha) {
+      throw ApiError(422,
+                     "Checksum mismatch",
+                     "the body's SHA-256 is not the one in " + std::string(kShaHeader),
+                     {{std::string(kShaHeader), "does not match the body"}});
+    }
+  });
+  return bytes;
+}
+
 }  // namespace
+
+void HttpService::Impl::add_database_routes() {
+  const auto db = [this] { return std::make_unique<Db>(options.db); };
+  const auto database_of = [](Db& d, const httplib::Request& req) {
+    std::optional<json> database = DatabaseStore(d).database(id_of(req));
+    if (!database) throw ApiError(404, "Not found", "no database " + req.matches[1].str());
+    return *database;
+  };
+  routes.push_back({"GET",
+                    "/api/databases",
+                    "The aerodynamic databases that database runs have built, oldest first",
+                    {},
+                    [db](const httplib::Request&, httplib::Response& res) {
+                      auto d = db();
+                      send_json(res, {{"databases", DatabaseStore(*d).list()}});
+                    }});
+  routes.push_back(
+      {"GET",
+       "/api/databases/{id}",
+       "One database: its level-2 table (a case's model.table; a study names it by "
+       "model.database), roll damping, the static hysteresis of its sweeps and its points",
+       {},
+       [db, database_of](const httplib::Request& req, httplib::Response& res) {
+         auto d = db();
+         send_json(res, database_of(*d, req));
+       }});
+  routes.push_back(
+      {"GET",
+       "/api/databases/{id}/equilibria",
+       "The static roll equilibria of the database's table at the elevon deflection delta_deg "
+       "(default 0): the zeros of C_l + C_ldelta delta on the up, down and outward branches, with "
+       "their slopes and stability",
+       {"delta_deg", "tolerance"},
+       [db, database_of](const httplib::Request& req, httplib::Response& res) {
+         auto d = db();
+         const json database = database_of(*d, req);
+         const double delta = number_param(req, "delta_deg").value_or(0.0);
+         const double tolerance =
+             number_param(req, "tolerance").value_or(kReportedHysteresisTolerance);
+         if (delta < -10.0 || delta > 10.0) {
+           throw ApiError(400,
+                          "Invalid query parameter",
+                          "delta_deg must be in [-10, 10]",
+                          {{"delta_deg", "out of range"}});
+         }
+         if (tolerance < 0.0) {
+           throw ApiError(400,
+                          "Invalid query parameter",
+                          "tolerance must be >= 0",
+                          {{"tolerance", "out of range"}});
+         }
+         send_json(res,
+                   {{"database", id_of(req)},
+                    {"delta_deg", delta},
+                    {"tolerance", tolerance},
+                    {"hysteresis", hysteresis_json(database["table"], tolerance)},
+                    {"equilibria", equilibria_json(database["table"], delta, tolerance)}});
+       }});
+  routes.push_back({"GET",
+                    "/api/runs/{id}/points",
+                    "A database run's steady points so far, in the order computed",
+                    {},
+                    [db](const httplib::Request& req, httplib::Response& res) {
+                      auto d = db();
+                      require_run(*d, req);
+                      json points = json::array();
+                      for (const DatabasePointRow& p :
+                           ResultStore(*d).database_points(id_of(req))) {
+                        points.push_back(to_json(p));
+                      }
+                      send_json(res, {{"run_id", id_of(req)}, {"points", points}});
+                    }});
+}
 
 // The routes of a worker on another machine (rollsim-worker --server): the same JobQueue and
 // ResultStore calls as a local worker's, so the fencing is the same code. Lease routes carry
@@ -907,13 +1050,15 @@ void HttpService::Impl::add_worker_routes() {
   routes.push_back(
       {"POST",
        "/api/runs/{id}/lease/report",
-       "History rows (as in /history), the registration of a checkpoint uploaded before, and "
-       "progress: {\"lease_token\", \"rows\", \"checkpoint\", \"checkpoint_steps_on_disk\", "
-       "\"eta_s\"} -> 204; a retry of an applied report changes nothing and is 204 too",
+       "History rows (as in /history), a database run's points (as in /points), the "
+       "registration of a checkpoint uploaded before, and progress: {\"lease_token\", \"rows\", "
+       "\"points\", \"checkpoint\", \"checkpoint_steps_on_disk\", \"eta_s\"} -> 204; a retry "
+       "of an applied report changes nothing and is 204 too",
        {},
        [this, db, run_dir, checkpoint_path](const httplib::Request& req, httplib::Response& res) {
          json body = body_object(
-             req, {"lease_token", "rows", "checkpoint", "checkpoint_steps_on_disk", "eta_s"});
+             req,
+             {"lease_token", "rows", "points", "checkpoint", "checkpoint_steps_on_disk", "eta_s"});
          const Lease lease = lease_of(req, body);
          body.erase("lease_token");
          ProgressReport report;
@@ -1015,53 +1160,16 @@ void HttpService::Impl::add_worker_routes() {
                           "step: the checkpoint's step is required",
                           {{"step", "required"}});
          }
-         const Lease lease{id_of(req), req.get_header_value(std::string(kLeaseHeader).c_str())};
-         if (lease.token.empty()) {
-           throw ApiError(400,
-                          "Missing header",
-                          std::string(kLeaseHeader) + ": the lease token is required",
-                          {{std::string(kLeaseHeader), "required"}});
-         }
-         const std::string sha = req.get_header_value(std::string(kShaHeader).c_str());
-         if (!is_sha256_hex(sha)) {
-           throw ApiError(400,
-                          "Invalid header",
-                          std::string(kShaHeader) + ": must be 64 lower-case hex digits",
-                          {{std::string(kShaHeader), "not a SHA-256"}});
-         }
+         const Lease lease = upload_lease(req);
+         const std::string sha = upload_sha256(req);
          auto d = db();
          require_run(*d, req);
          // Before the body is taken, so that a stale worker's file is not written (its body is
          // read and dropped); the fencing that counts is the report's.
          if (!lease_holds(*d, lease)) throw lease_lost(lease);
          const std::string path = checkpoint_path(lease.run_id, static_cast<int>(*step));
-         make_directories(std::filesystem::path(path).parent_path());
-         const UploadSlot slot(*uploads, path);
-         std::int64_t bytes = 0;
-         io::write_atomically(path, [&](const std::string& temporary) {
-           std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-           const bool complete = read([&](const char* data, std::size_t size) {
-             out.write(data, static_cast<std::streamsize>(size));
-             bytes += static_cast<std::int64_t>(size);
-             return static_cast<bool>(out);
-           });
-           out.close();
-           if (!out) throw std::runtime_error(temporary + ": cannot write the upload");
-           if (!complete) {
-             throw res.status == 413
-                 ? ApiError(413,
-                            "Payload too large",
-                            "a checkpoint may have at most " +
-                                std::to_string(options.checkpoint_limit) + " bytes")
-                 : ApiError(400, "Incomplete body", "the upload ended before its Content-Length");
-           }
-           if (io::sha256_file_hex(temporary) != sha) {
-             throw ApiError(422,
-                            "Checksum mismatch",
-                            "the body's SHA-256 is not the one in " + std::string(kShaHeader),
-                            {{std::string(kShaHeader), "does not match the body"}});
-           }
-         });
+         const std::int64_t bytes =
+             receive_file(res, read, path, sha, *uploads, options.checkpoint_limit);
          send_json(res,
                    {{"run_id", lease.run_id},
                     {"step", *step},
@@ -1069,6 +1177,36 @@ void HttpService::Impl::add_worker_routes() {
                     {"sha256", sha},
                     {"bytes", bytes}},
                    201);
+       }});
+  routes.push_back(
+      {"PUT",
+       "/api/runs/{id}/lease/database",
+       "End a database run with its database file (body: its bytes; headers X-Lease-Token and "
+       "X-Content-SHA256) -> 201 {database}: the id it is stored under",
+       {},
+       nullptr,
+       true,
+       [this, db, run_dir, uploads](const httplib::Request& req,
+                                    httplib::Response& res,
+                                    const httplib::ContentReader& read) {
+         const Lease lease = upload_lease(req);
+         const std::string sha = upload_sha256(req);
+         auto d = db();
+         require_run(*d, req);
+         if (!lease_holds(*d, lease)) throw lease_lost(lease);
+         const std::string path = (run_dir(lease.run_id) / "database.h5").string();
+         receive_file(res, read, path, sha, *uploads, options.checkpoint_limit);
+         flow::AeroDatabase database;
+         try {
+           database = io::read_aero_database(path).database;
+           flow::table_of(database);  // complete: every point and the damping
+         } catch (const std::exception& e) {
+           throw ApiError(422, "Invalid database", std::string("the file is refused: ") + e.what());
+         }
+         const std::optional<std::int64_t> id =
+             ResultStore(*d).complete_database(lease, database, path, sha);
+         if (!id) throw lease_lost(lease);
+         send_json(res, {{"run_id", lease.run_id}, {"database", *id}, {"path", path}}, 201);
        }});
   routes.push_back(
       {"GET",
@@ -1134,7 +1272,7 @@ json HttpService::Impl::openapi() const {
     paths[r.path][method] = op;
   }
   return {{"openapi", "3.1.0"},
-          {"info", {{"title", "rollsim study service"}, {"version", std::string(kModelVersion)}}},
+          {"info", {{"title", "rollsim study service"}, {"version", ROLLSIM_VERSION}}},
           {"paths", paths},
           {"components",
            {{"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}}};
@@ -1259,6 +1397,7 @@ HttpService::HttpService(const ServerOptions& options) : impl_(std::make_unique<
   impl_->options.validate();
   impl_->add_routes();
   impl_->add_snapshot_routes();
+  impl_->add_database_routes();
   impl_->add_worker_routes();
   impl_->register_routes();
 }

@@ -5,9 +5,11 @@
 #include "study_expander.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <optional>
 #include <span>
@@ -16,6 +18,7 @@
 
 #include "case/case.hpp"
 #include "case/case_json.hpp"
+#include "flow/aero_database.hpp"
 #include "io/sha256.hpp"
 
 namespace rollsim::server {
@@ -23,12 +26,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::string_view kDefaultEngine = "level3";
-// The engines a study may name, checked here only: level2 and level2-hysteresis join when the
-// worker can run them (and the model version becomes one per engine).
-constexpr std::string_view kEngines[] = {"level3"};
-
-constexpr std::string_view kStudyKeys[] = {"name", "description", "engine", "case", "method"};
+constexpr std::string_view kStudyKeys[] = {"name", "description", "case", "method"};
 // Without a case a study would run the defaults without saying so.
 constexpr std::string_view kRequiredStudyKeys[] = {"name", "case"};
 
@@ -667,9 +665,58 @@ std::string blame(const std::string& message,
   return point.origin;
 }
 
+// What a run's progress counts to: physical steps, or a database's items.
+int steps_of(const CaseSpec& spec) {
+  if (spec.model.engine == EngineKind::kDatabase) return flow::DatabaseBuilder(spec).items_total();
+  return static_cast<int>(std::llround(spec.time.tau_end / spec.time.dtau));
+}
+
+// The stored database a case names (model.database, a positive id), if any.
+std::optional<int> named_database(const json& case_json) {
+  const auto model = case_json.find("model");
+  if (model == case_json.end() || !model->is_object()) return std::nullopt;
+  const auto id = model->find("database");
+  if (id == model->end() || !id->is_number_integer() || id->get<std::int64_t>() <= 0 ||
+      id->get<std::int64_t>() > std::numeric_limits<int>::max()) {
+    return std::nullopt;  // the case parser names what is wrong with it
+  }
+  return id->get<int>();
+}
+
+// model.table becomes the table of the database model.database names: that id is the table's
+// identity, so a variable that steps it steps the table too. Throws std::invalid_argument
+// "model.database: ..." (a case path) for an id that names no stored database.
+void fill_table(json& case_json, const DatabaseTables& tables) {
+  const std::optional<int> id = named_database(case_json);
+  if (!id) return;
+  std::optional<json> table = tables ? tables(*id) : std::nullopt;
+  if (!table) {
+    throw std::invalid_argument("model.database: " + std::to_string(*id) +
+                                " is not a stored database with a table");
+  }
+  case_json["model"]["table"] = std::move(*table);
+}
+
+// A base case that names a database and writes a table too must write that database's table:
+// the study would otherwise run another table than the one it shows.
+std::optional<FieldProblem> check_given_table(const json& case_json, const DatabaseTables& tables) {
+  const std::optional<int> id = named_database(case_json);
+  if (!id || !tables) return std::nullopt;
+  const json& model = case_json["model"];
+  if (!model.contains("table") || model["table"].is_null()) return std::nullopt;
+  const std::optional<json> stored = tables(*id);
+  if (stored && *stored != model["table"]) {
+    return FieldProblem{"case.model.table",
+                        "is not the table of database " + std::to_string(*id) +
+                            " (model.database); give one or the other"};
+  }
+  return std::nullopt;
+}
+
 std::vector<ExpandedRun> expand_points(const std::vector<Point>& points,
                                        const std::vector<Variable>& vars,
                                        const json& resolved_base,
+                                       const DatabaseTables& tables,
                                        Problems& problems) {
   std::vector<ExpandedRun> runs;
   std::map<std::string, int> run_of_fingerprint;
@@ -680,8 +727,12 @@ std::vector<ExpandedRun> expand_points(const std::vector<Point>& points,
       set_path(case_json, vars[k].case_path, point.coordinates[k].value);
       parameters[vars[k].case_path] = point.coordinates[k].value;
     }
+    int steps = 0;
     try {
-      case_json = to_json(parse_case(case_json));
+      fill_table(case_json, tables);  // a variable may name another database
+      const CaseSpec spec = parse_case(case_json);
+      steps = steps_of(spec);
+      case_json = to_json(spec);
     } catch (const std::invalid_argument& e) {
       problems.add(blame(e.what(), point, vars), e.what());
       continue;
@@ -695,7 +746,13 @@ std::vector<ExpandedRun> expand_points(const std::vector<Point>& points,
                        " is the same case as run " + std::to_string(it->second) +
                        ": a study runs each case once");
     }
-    runs.push_back({index, std::move(parameters), std::move(case_json), std::move(fingerprint)});
+    std::string engine = case_json["model"]["engine"].get<std::string>();
+    runs.push_back({index,
+                    std::move(parameters),
+                    std::move(case_json),
+                    std::move(fingerprint),
+                    std::move(engine),
+                    steps});
   }
   return runs;
 }
@@ -721,19 +778,6 @@ void read_name(const json& document, Study& study, Problems& problems) {
     study.description = description.get<std::string>();
   } else if (document.contains("description")) {
     problems.add("description", "expected a string, got " + shown(description));
-  }
-}
-
-void read_engine(const json& document, Study& study, Problems& problems) {
-  study.engine = kDefaultEngine;
-  if (!document.contains("engine")) return;
-  const json& engine = document["engine"];
-  if (!engine.is_string()) {
-    problems.add("engine", "expected a string, got " + shown(engine));
-  } else if (!contains(kEngines, engine.get_ref<const std::string&>())) {
-    problems.add("engine", "'" + engine.get<std::string>() + "' is not one of " + joined(kEngines));
-  } else {
-    study.engine = engine.get<std::string>();
   }
 }
 
@@ -774,7 +818,7 @@ std::string case_fingerprint_sha256(const nlohmann::json& resolved_case) {
   return run_fingerprint(parse_case(resolved_case));
 }
 
-Study expand_study(const nlohmann::json& document) {
+Study expand_study(const nlohmann::json& document, const DatabaseTables& tables) {
   Problems problems;
   if (!document.is_object()) {
     problems.add("", "expected a study object, got " + shown(document));
@@ -784,12 +828,16 @@ Study expand_study(const nlohmann::json& document) {
   check_keys(document, "", kStudyKeys, problems);
   check_required(document, "", kRequiredStudyKeys, problems);
   read_name(document, study, problems);
-  read_engine(document, study, problems);
 
   std::optional<json> base;
   if (document.contains("case")) {
     try {
-      base = to_json(parse_case(document["case"]));
+      json given = document["case"];
+      if (const std::optional<FieldProblem> p = check_given_table(given, tables)) {
+        problems.add(p->path, p->detail);
+      }
+      fill_table(given, tables);
+      base = to_json(parse_case(given));
     } catch (const std::invalid_argument& e) {
       const FieldProblem problem = case_problem(e.what());
       problems.add(problem.path, problem.detail);
@@ -842,22 +890,27 @@ Study expand_study(const nlohmann::json& document) {
   } else {
     points = {Point{{}, "case"}};
   }
-  study.runs = expand_points(points, vars, resolved_base, problems);
+  study.runs = expand_points(points, vars, resolved_base, tables, problems);
   problems.throw_if_any();
+  for (const ExpandedRun& run : study.runs) {
+    if (study.engine.find(run.engine) == std::string::npos) {
+      study.engine += (study.engine.empty() ? "" : ", ") + run.engine;
+    }
+  }
 
   study.document = document;
   study.spec_hash = io::sha256_hex(document.dump());
   return study;
 }
 
-Study expand_study_text(std::string_view text) {
+Study expand_study_text(std::string_view text, const DatabaseTables& tables) {
   json document;
   try {
     document = json::parse(text);
   } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
     throw StudyError({FieldProblem{"", std::string("not valid JSON: ") + e.what()}});
   }
-  return expand_study(document);
+  return expand_study(document, tables);
 }
 
 }  // namespace rollsim::server

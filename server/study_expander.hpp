@@ -3,7 +3,9 @@
 // one resolved case per point of the design, each built by the solver's own case parser.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -15,9 +17,10 @@ namespace rollsim::server {
 //
 //   name         required non-empty string
 //   description  optional string: what the study reproduces
-//   engine       optional, default "level3"; the only engine accepted now
 //   case         required: the base case, a (partial) case object (schema/case.schema.json);
-//                missing keys take the case parser's defaults
+//                missing keys take the case parser's defaults. Its model.engine says what
+//                computes each run (a variable may step it); a case whose model.database names a
+//                stored database gets that database's table as model.table.
 //   method       optional; absent, the study is one run of the base case. An object with
 //     type       "list" | "multidim" | "centered" | "vector" (Dakota's parameter studies)
 //     variables  non-empty array of {"path": dotted path into the case, e.g.
@@ -74,12 +77,14 @@ struct ExpandedRun {
   nlohmann::json parameters;  // object: variable path -> its value in this run ({} without method)
   nlohmann::json case_json;   // the resolved case: to_json(parse_case(...)), every key present
   std::string fingerprint;    // case_fingerprint_sha256(case_json)
+  std::string engine;         // the case's model.engine
+  int steps_total = 0;        // physical steps to tau_end; a database run's items
 };
 
 struct Study {
   std::string name;
   std::string description;             // "" when the document has none
-  std::string engine;                  // "level3" when the document names none
+  std::string engine;                  // its runs' engines, distinct, in order: "level3, level2"
   nlohmann::json document;             // the document as given
   std::string spec_hash;               // SHA-256 of document.dump(): sorted keys, shortest numbers
   std::string method;                  // the method's type; "" when the document has no method
@@ -87,12 +92,16 @@ struct Study {
   std::vector<ExpandedRun> runs;
 };
 
+// The table (model.table's JSON) of stored database `id`, nullopt if there is none.
+using DatabaseTables = std::function<std::optional<nlohmann::json>(int id)>;
+
 // Checks the whole document and expands it; throws StudyError naming every problem found, so a
-// study is either expanded entirely or refused.
-Study expand_study(const nlohmann::json& document);
+// study is either expanded entirely or refused. `tables` resolves model.database (without it,
+// a case that names a database is refused).
+Study expand_study(const nlohmann::json& document, const DatabaseTables& tables = {});
 
 // The same from text; text that is not JSON is one problem with path "" and the parser's message.
-Study expand_study_text(std::string_view text);
+Study expand_study_text(std::string_view text, const DatabaseTables& tables = {});
 
 // The run's fingerprint: run_fingerprint (case/case_json.hpp: SHA-256 of the model version and
 // the canonical case without its name, output settings and tau_end), the identity its

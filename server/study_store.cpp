@@ -68,6 +68,8 @@ constexpr const char* kRunColumns =
 
 nlohmann::json run_summary(const Statement& s) {
   const double tau = s.real(10), tau_end = s.real(11);
+  const double step = static_cast<double>(s.int64(8)),
+               steps_total = static_cast<double>(s.int64(9));
   return {{"id", s.int64(0)},
           {"study_id", s.int64(1)},
           {"position", s.int64(2)},
@@ -80,7 +82,8 @@ nlohmann::json run_summary(const Statement& s) {
           {"steps_total", s.int64(9)},
           {"tau", tau},
           {"tau_end", tau_end},
-          {"progress", tau_end > 0.0 ? std::min(1.0, tau / tau_end) : 1.0},
+          // Steps, not tau: a database run's steps are its items.
+          {"progress", steps_total > 0.0 ? std::min(1.0, step / steps_total) : 1.0},
           {"phi_deg", json_or_null(s.opt_real(12))},
           {"eta_s", json_or_null(s.opt_real(13))},
           {"outcome", json_or_null(s.opt_text(14))},
@@ -159,10 +162,9 @@ Submission StudyStore::submit(const Study& study,
               "VALUES (?,?,?,?,?,?,'queued',?,?,?,?,?)");
   for (const ExpandedRun& run : study.runs) {
     const double tau_end = run.case_json.at("time").at("tau_end").get<double>();
-    const double dtau = run.case_json.at("time").at("dtau").get<double>();
     r.bind(1, id).bind(2, run.index).bind(3, run.parameters.dump()).bind(4, run.case_json.dump());
-    r.bind(5, run.fingerprint).bind(6, study.engine).bind(7, max_attempts);
-    r.bind(8, static_cast<std::int64_t>(std::llround(tau_end / dtau))).bind(9, tau_end);
+    r.bind(5, run.fingerprint).bind(6, run.engine).bind(7, max_attempts);
+    r.bind(8, run.steps_total).bind(9, tau_end);
     r.bind(10, now).bind(11, now).run();
     r.reset();
   }
@@ -198,7 +200,8 @@ nlohmann::json StudyStore::study_row(std::int64_t id) {
                            {"cancelled", 0},
                            {"dead", 0}};
   Statement c(db_,
-              "SELECT state, count(*), sum(min(1.0, tau / tau_end)) FROM runs "
+              "SELECT state, count(*), sum(min(1.0, CAST(step AS REAL) / max(steps_total, 1))) "
+              "FROM runs "
               "WHERE study_id = ? GROUP BY state");
   c.bind(1, id);
   std::int64_t total = 0;

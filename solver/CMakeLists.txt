@@ -4,8 +4,10 @@ add_library(rollsim_numerics
   bc/boundaries.cpp
   case/case.cpp
   dynamics/equilibrium.cpp
+  dynamics/level2.cpp
   dynamics/roll.cpp
   dynamics/schedule.cpp
+  flow/aero_database.cpp
   flow/breakdown.cpp
   flow/flow_level.cpp
   flow/forces.cpp
@@ -34,6 +36,7 @@ target_link_libraries(rollsim_numerics
 
 add_library(rollsim_io
   case/case_json.cpp
+  io/aero_database_hdf5.cpp
   io/atomic_file.cpp
   io/checkpoint.cpp
   io/grid_hdf5.cpp
@@ -43,6 +46,7 @@ add_library(rollsim_io
   io/sha256.cpp
   io/solution_hdf5.cpp
   io/vtk_writer.cpp
+  run/level2_run.cpp
   run/run_loop.cpp
 )
 target_include_directories(rollsim_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
@@ -55,6 +59,7 @@ target_compile_definitions(rollsim_io PRIVATE ROLLSIM_VERSION="${PROJECT_VERSION
 
 add_executable(rollsim
   app/case_file.cpp
+  app/database_command.cpp
   app/grid_command.cpp
   app/main.cpp
   app/run_command.cpp

@@ -2,6 +2,7 @@
 include(GoogleTest)
 
 add_executable(rollsim_solver_tests
+  solver/aero_database_test.cpp
   solver/body_test.cpp
   solver/c_o_grid_test.cpp
   solver/checkpoint_test.cpp
@@ -13,6 +14,8 @@ add_executable(rollsim_solver_tests
   solver/flow_verification_test.cpp
   solver/grid_io_test.cpp
   solver/jst_test.cpp
+  solver/level2_run_test.cpp
+  solver/level2_test.cpp
   solver/metrics_test.cpp
   solver/muscl_test.cpp
   solver/residual_smoothing_test.cpp
@@ -58,6 +61,10 @@ add_test(NAME cli.run_restart_and_checkpoints
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_test.sh $<TARGET_FILE:rollsim>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
 set_tests_properties(cli.run_restart_and_checkpoints PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME cli.database_files_and_resume
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/database_cli_test.sh $<TARGET_FILE:rollsim>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_database)
+set_tests_properties(cli.database_files_and_resume PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 include(server/study_tests.cmake)
 
 # The study database: queue, leases, fencing, results (each test on its own SQLite file).
@@ -81,4 +88,5 @@ function(add_service_scenarios script)
 endfunction()
 add_service_scenarios(service_e2e_test study_lifecycle worker_killed server_killed remote_worker)
 add_service_scenarios(service_robustness_test bad_inputs corrupt_checkpoint concurrency)
+add_service_scenarios(service_models_test models database_remote)
 include(e2e/web_tests.cmake)

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
-// The page: hash routes (#/, #/submit, #/studies/N, #/runs/N) over the REST API only, so that it
-// works as static files. Each view builds its DOM from API data (never from HTML strings, since
-// names and documents are user input) and is handed a Lifetime whose end (the next route) closes
-// its event stream, timers, requests and plots. Live updates come from Server-Sent Events; a slow poll covers a stream that
-// the server refused (its cap on clients) or that is reconnecting.
+// The page: hash routes (#/, #/submit, #/studies/N, #/runs/N, #/databases, #/databases/N) over
+// the REST API only, so that it works as static files. Each view builds its DOM from API data
+// (never from HTML strings, since names and documents are user input) and is handed a Lifetime
+// whose end (the next route) closes its event stream, timers, requests and plots. Live updates
+// come from Server-Sent Events; a slow poll covers a stream that the server refused (its cap on
+// clients) or that is reconnecting.
 
-import { HISTORY_QUANTITIES, HistoryPlot, colourOf } from './plots.js';
+import { HISTORY_QUANTITIES, OverlayPlot, colourOf } from './plots.js';
+import { CL_DELTA_OF_PHI, CL_OF_PHI, POINTS_CL_OF_PHI, hysteresisBands, pointSeries, tableSeries }
+  from './databases.js';
 import { SurfaceMap } from './surface.js';
 import { jsonSpans, spanOf } from './json_spans.js';
 
@@ -32,7 +35,19 @@ function el(tag, attrs = {}, ...children) {
 function num(value, digits = 3) {
   if (value === null || value === undefined) return '–';
   const text = Number(value).toFixed(digits);
-  return digits > 0 ? text.replace(/\.?0+$/, '') : text;
+  const trimmed = digits > 0 ? text.replace(/\.?0+$/, '') : text;
+  return trimmed === '-0' ? '0' : trimmed;  // a tiny negative value rounded away
+}
+
+// Aerodynamic coefficients span orders of magnitude (a C_l of 1e-6 at a symmetric point, C_L near
+// 1): significant digits, not decimals.
+function sig(value, digits = 4) {
+  if (value === null || value === undefined) return '–';
+  return Number(value).toPrecision(digits);
+}
+
+function yesNo(flag) {
+  return flag ? 'yes' : 'no';
 }
 
 function when(unixSeconds) {
@@ -93,11 +108,19 @@ function stateBadge(state) {
   return el('span', { class: `state state-${state}`, 'data-state': state }, state);
 }
 
+// A run that builds an aerodynamic database: steady points, no roll history.
+function isDatabase(run) {
+  return run.engine === 'database';
+}
+
+// A database run has no time to report: its steps are the items (steady points, then the damping
+// identification) it has done.
 function progressCell(run) {
   const pct = Math.round(100 * (run.progress || 0));
   return el('span', { class: 'progress-cell' },
     el('progress', { max: 100, value: pct, 'aria-label': `${pct} %` }),
-    ` τ ${num(run.tau, 1)} / ${num(run.tau_end, 1)}`);
+    isDatabase(run) ? ` item ${run.step} / ${run.steps_total}`
+      : ` τ ${num(run.tau, 1)} / ${num(run.tau_end, 1)}`);
 }
 
 // A message that outlives the navigation it comes with (route() shows it once).
@@ -220,6 +243,16 @@ function guarded(life, task) {
   };
 }
 
+// Answers can overtake one another: `latest()` gives a request a check that is true while no later
+// request has been made, so that a slow answer does not replace a newer one.
+function latest() {
+  let asked = 0;
+  return () => {
+    const mine = ++asked;
+    return () => mine === asked;
+  };
+}
+
 // ---- roll histories, fetched once and then appended to --------------------------------------
 
 class HistoryStore {
@@ -289,13 +322,13 @@ class HistoryStore {
   }
 }
 
-function plotGrid(life, extra = []) {
+function plotGrid(life, quantities) {
   const grid = el('div', { class: 'plots' });
   const plots = new Map();
-  for (const q of [...HISTORY_QUANTITIES, ...extra]) {
+  for (const q of quantities) {
     const box = el('figure', { class: 'plot', 'data-quantity': q.key });
     grid.append(box);
-    plots.set(q.key, new HistoryPlot(box, q));
+    plots.set(q.key, new OverlayPlot(box, q));
   }
   life.onEnd(() => plots.forEach((p) => p.destroy()));
   return { grid, plots };
@@ -341,7 +374,7 @@ function countsText(counts) {
 }
 
 function studiesView(root, life) {
-  const t = table(['Study', 'Method', 'Runs by state', 'Progress', 'Created']);
+  const t = table(['Study', 'Engine', 'Method', 'Runs by state', 'Progress', 'Created']);
   const empty = el('p', { class: 'hint', hidden: true }, 'No studies yet. ',
     el('a', { href: '#/submit' }, 'Submit one.'));
   root.append(el('h1', {}, 'Studies'),
@@ -351,6 +384,7 @@ function studiesView(root, life) {
     empty.hidden = studies.length > 0;
     updateRows(t.tbody, studies.slice().reverse(), (s) => s.id, (s) => [
       el('a', { href: `#/studies/${s.id}` }, `#${s.id} ${s.name}`),
+      s.engine,
       s.method || '–',
       countsText(s.counts),
       el('span', { class: 'progress-cell' },
@@ -516,6 +550,13 @@ function actionButton(label, life, action) {
   return button;
 }
 
+// A run's name in legends: its varied parameters, and its engine where the study's runs differ in
+// engine without varying model.engine itself.
+function runLabel(run, withEngine) {
+  const engine = withEngine && !('model.engine' in run.parameters) ? run.engine : null;
+  return [`#${run.id}`, engine, parameterText(run.parameters)].filter(Boolean).join(' ');
+}
+
 function studyView(root, life, studyId) {
   const heading = el('h1', {}, `Study ${studyId}`);
   const description = el('p', { class: 'hint' });
@@ -523,10 +564,12 @@ function studyView(root, life, studyId) {
   const variablesTable = table(['Variable (case path)', 'Values', 'Runs']);
   const runsBox = el('div', { class: 'table-scroll' });
   const outcomes = outcomeTable(true);
-  const { grid, plots } = plotGrid(life);
+  const { grid, plots } = plotGrid(life, HISTORY_QUANTITIES);
+  const databases = databasesTable();
   const runColours = new Map();
   let runs = [];
   let variables = [];
+  let multiEngine = false;
 
   const buttons = el('div', { class: 'actions' },
     actionButton('Cancel unfinished runs', life, async () => {
@@ -541,36 +584,47 @@ function studyView(root, life, studyId) {
     }));
   root.append(heading, description, summary, buttons,
     el('section', {}, el('h2', {}, 'Varied parameters'), variablesTable.node),
-    el('section', {}, el('h2', {}, 'Runs'), runsBox),
+    el('section', {}, el('h2', {}, 'Runs'), runsBox));
+  // A database run has no roll history and no outcomes, but builds a database.
+  const historySections = [
     el('section', {}, el('h2', {}, 'Roll histories'),
       el('p', { class: 'hint' }, 'All runs overlaid, updated as the workers report.'), grid),
     el('section', {}, el('h2', {}, 'Equilibrium outcomes'),
-      el('div', { class: 'table-scroll' }, outcomes.node)));
+      el('div', { class: 'table-scroll' }, outcomes.node)),
+  ];
+  const databasesSection = el('section', { hidden: true }, el('h2', {}, 'Databases'),
+    el('p', { class: 'hint' }, 'Built by the database runs of this study as they succeed.'),
+    el('div', { class: 'table-scroll' }, databases.node));
+  root.append(...historySections, databasesSection);
 
   let runsTable = null;
   const redraw = life.throttled(100, () => {
+    const timed = runs.filter((r) => !isDatabase(r));
     for (const q of HISTORY_QUANTITIES) {
-      plots.get(q.key).update(runs.map((r) => {
+      plots.get(q.key).update(timed.map((r) => {
         const h = histories.entry(r.id);
-        return { key: r.id, label: `#${r.id} ${parameterText(r.parameters)}`,
-          colour: runColours.get(r.id), x: h.tau, y: h[q.key] };
+        return { key: r.id, label: runLabel(r, multiEngine), colour: runColours.get(r.id),
+          x: h.tau, y: h[q.key] };
       }));
     }
     window.rollsimPlots = { studyId, series: histories.exposed() };
   });
   const histories = new HistoryStore(life, redraw);
 
+  // With more than one engine an Engine column, which stands for model.engine if it is varied.
+  const columns = () => (multiEngine ? variables.filter((v) => v !== 'model.engine') : variables);
   const renderRuns = () => {
     if (!runsTable) {
-      runsTable = table(['Run', ...variables.map(shortName), 'State', 'Progress', 'ETA',
-        'φ [deg]', 'Outcome', 'Branch', 'φ_eq [deg]']);
+      runsTable = table(['Run', ...(multiEngine ? ['Engine'] : []), ...columns().map(shortName),
+        'State', 'Progress', 'ETA', 'φ [deg]', 'Outcome', 'Branch', 'φ_eq [deg]']);
       runsTable.node.classList.add('runs');
       runsBox.replaceChildren(runsTable.node);
     }
     updateRows(runsTable.tbody, runs, (r) => r.id, (r) => [
       el('a', { href: `#/runs/${r.id}` },
         el('span', { class: 'swatch', style: `background:${runColours.get(r.id)}` }), `#${r.id}`),
-      ...variables.map((v) => String(r.parameters[v] ?? '–')),
+      ...(multiEngine ? [r.engine] : []),
+      ...columns().map((v) => String(r.parameters[v] ?? '–')),
       stateBadge(r.state),
       progressCell(r),
       r.state === 'running' ? duration(r.eta_s) : '–',
@@ -599,6 +653,7 @@ function studyView(root, life, studyId) {
     ]));
     variables = study.variables;
     runs = runItems;
+    multiEngine = new Set(runs.map((r) => r.engine)).size > 1;
     runs.forEach((r, n) => runColours.set(r.id, colourOf(n)));
     updateRows(variablesTable.tbody, variables, (v) => v, (v) => [
       el('code', {}, v),
@@ -608,9 +663,17 @@ function studyView(root, life, studyId) {
     renderRuns();
     outcomes.update(outcomeItems.sort((a, b) => a.run_id - b.run_id || a.id - b.id));
     for (const r of runs) {
-      if (!histories.runs.has(r.id) && r.state !== 'queued') histories.fetch(r.id);
+      if (!isDatabase(r) && !histories.runs.has(r.id) && r.state !== 'queued') {
+        histories.fetch(r.id);
+      }
     }
     redraw();
+    for (const section of historySections) section.hidden = runs.every(isDatabase);
+    databasesSection.hidden = !runs.some(isDatabase);
+    if (!databasesSection.hidden) {
+      const { data } = await api('api/databases', { signal: life.signal });
+      databases.update(data.databases.filter((d) => d.study_id === studyId));
+    }
   });
   const refreshSoon = life.throttled(300, refresh);
 
@@ -618,14 +681,17 @@ function studyView(root, life, studyId) {
     const run = runs.find((r) => r.id === event.run_id);
     if (type === 'run.progress' && run) {
       Object.assign(run, {
-        step: event.data.step, tau: event.data.tau, phi_deg: event.data.phi_deg,
-        eta_s: event.data.eta_s, progress: run.tau_end > 0 ? Math.min(1, event.data.tau / run.tau_end) : 1,
+        step: event.data.step, tau: event.data.tau ?? run.tau, phi_deg: event.data.phi_deg,
+        eta_s: event.data.eta_s,
+        progress: run.steps_total > 0 ? Math.min(1, event.data.step / run.steps_total) : 1,
       });
       renderRuns();
-      if (event.data.step > histories.entry(run.id).lastStep) histories.fetch(run.id);
+      if (!isDatabase(run) && event.data.step > histories.entry(run.id).lastStep) {
+        histories.fetch(run.id);
+      }
       return;
     }
-    if (type === 'run.started' && run) histories.reset(run.id);
+    if (type === 'run.started' && run && !isDatabase(run)) histories.reset(run.id);
     if (type !== 'run.checkpoint') refreshSoon();
   });
   refresh();
@@ -642,7 +708,7 @@ function runView(root, life, runId) {
   const back = el('p');
   const summary = el('div');
   const outcomes = outcomeTable(false);
-  const { grid, plots } = plotGrid(life, [BREAKDOWN]);
+  const { grid, plots } = plotGrid(life, [...HISTORY_QUANTITIES, BREAKDOWN]);
   const breakdownNote = el('figcaption', { class: 'hint' });
   grid.querySelector('[data-quantity=breakdown]').append(breakdownNote);
   const checkpoints = table(['Step', 'τ', 'Bytes', 'SHA-256', 'Written']);
@@ -656,8 +722,12 @@ function runView(root, life, runId) {
   const surfaceBox = el('div', { class: 'surface' });
   const surface = new SurfaceMap(surfaceBox);
   life.onEnd(() => surface.destroy());
+  const pointPlots = plotGrid(life, [POINTS_CL_OF_PHI]);
+  const points = pointsTable();
+  const databaseLink = el('p');
   let run = null;
   let bands = [];
+  let databaseId = null;
 
   const buttons = el('div', { class: 'actions' },
     actionButton('Cancel run', life, async () => {
@@ -672,7 +742,8 @@ function runView(root, life, runId) {
       await api(`api/runs/${runId}/classify`, { method: 'POST' });
       refresh();
     }));
-  root.append(heading, back, summary, buttons,
+  // Shown for a time-accurate run; a database run has its points instead (known once the run is).
+  const timedSections = [
     el('section', {}, el('h2', {}, 'Roll history'),
       el('p', { class: 'hint' }, 'Shaded: the classified equilibrium windows.'), grid),
     el('section', {}, el('h2', {}, 'Equilibrium outcomes'),
@@ -680,6 +751,13 @@ function runView(root, life, runId) {
     el('section', { class: 'surface-section' }, el('h2', {}, 'Upper-surface pressure'),
       el('div', { class: 'field' }, el('label', { for: 'snapshot-tau' }, 'Snapshot at τ'),
         surfaceSelect), surfaceHint, surfaceBox),
+  ];
+  const pointsSection = el('section', { class: 'points-section', hidden: true },
+    el('h2', {}, 'Database points'),
+    el('p', { class: 'hint' }, 'The steady solutions so far, one line per sweep and elevon ' +
+      'deflection (down sweeps dashed), updated as the worker reports.'),
+    databaseLink, pointPlots.grid, el('div', { class: 'table-scroll' }, points.node));
+  root.append(heading, back, summary, buttons, pointsSection, ...timedSections,
     el('section', {}, el('h2', {}, 'Checkpoints'),
       el('div', { class: 'table-scroll' }, checkpoints.node)),
     el('section', {}, el('h2', {}, 'Attempts'), el('div', { class: 'table-scroll' }, attempts.node)));
@@ -701,6 +779,30 @@ function runView(root, life, runId) {
     window.rollsimPlots = { runId, series: histories.exposed() };
   });
   const histories = new HistoryStore(life, redraw);
+
+  const pointsAsk = latest();
+  const showPoints = life.throttled(300, guarded(life, async () => {
+    const isLatest = pointsAsk();
+    const { data } = await api(`api/runs/${runId}/points`, { signal: life.signal });
+    if (!isLatest()) return;
+    const series = pointSeries(data.points);
+    pointPlots.plots.get('points').update(series);
+    points.update(data.points);
+    window.rollsimPoints = {
+      runId, series: Object.fromEntries(series.map((s) => [s.label, { phi: s.x, Cl: s.y }])),
+    };
+  }));
+
+  // The database is registered when its run succeeds.
+  const showDatabaseLink = async () => {
+    if (databaseId === null && run.state === 'succeeded') {
+      const { data } = await api('api/databases', { signal: life.signal });
+      databaseId = data.databases.find((d) => d.run_id === runId)?.id ?? null;
+    }
+    databaseLink.replaceChildren(databaseId === null
+      ? el('span', { class: 'hint' }, 'Its database is registered when the run succeeds.')
+      : el('a', { href: `#/databases/${databaseId}` }, `Its database: #${databaseId}`));
+  };
 
   const showSurface = guarded(life, async () => {
     if (!surfaceSelect.value) return;
@@ -742,14 +844,17 @@ function runView(root, life, runId) {
     run = data;
     heading.textContent = `Run ${run.id}: ${parameterText(run.parameters) || run.case.name}`;
     back.replaceChildren(el('a', { href: `#/studies/${run.study_id}` }, `← Study ${run.study_id}`));
+    const tableFrom = run.case.model?.database;  // 0: none
     summary.replaceChildren(summaryList([
-      ['State', stateBadge(run.state)], ['Progress', progressCell(run)],
+      ['State', stateBadge(run.state)], ['Engine', run.engine], ['Progress', progressCell(run)],
       ['Step', `${run.step} / ${run.steps_total}`],
       ['ETA', run.state === 'running' ? duration(run.eta_s) : '–'],
       ['φ [deg]', num(run.phi_deg, 2)], ['Outcome', run.outcome || '–'],
       ['Branch', run.branch || '–'], ['φ_eq [deg]', num(run.phi_eq_deg, 2)],
       ['Attempts spent', `${run.attempts} of ${run.max_attempts}`], ['Worker', run.worker || '–'],
       ['Case', `${run.case.name}, grid ${run.case.grid.preset}`],
+      ...(tableFrom ? [['Table from', el('a', { href: `#/databases/${tableFrom}` },
+        `database #${tableFrom}`)]] : []),
       ['Fingerprint', el('code', {}, run.fingerprint.slice(0, 16))],
       ...(run.error ? [['Error', el('span', { class: 'error-text' }, run.error)]] : []),
     ]));
@@ -763,6 +868,13 @@ function runView(root, life, runId) {
       a.id, a.worker, when(a.started_at), when(a.ended_at), a.resumed_from_step ?? '–',
       stateBadge(a.result),
       a.error ? el('span', { class: 'error-text' }, a.error) : '–']);
+    for (const section of timedSections) section.hidden = isDatabase(run);
+    pointsSection.hidden = !isDatabase(run);
+    if (isDatabase(run)) {
+      showPoints();
+      await showDatabaseLink();
+      return;
+    }
     if (run.state !== 'queued' && !histories.runs.has(runId)) histories.fetch(runId);
     await refreshSnapshots();
     redraw();
@@ -772,16 +884,196 @@ function runView(root, life, runId) {
   const refreshLater = life.throttled(1000, refresh);
 
   life.events(`run_id=${runId}`, (type, event) => {
+    // Until the run is known its events are taken for a time-accurate run's: a needless fetch of
+    // an empty history at worst.
+    const database = run !== null && isDatabase(run);
     if (type === 'run.progress') {
-      if (event.data.step > histories.entry(runId).lastStep) histories.fetch(runId);
+      if (database) showPoints();
+      else if (event.data.step > histories.entry(runId).lastStep) histories.fetch(runId);
       refreshLater();
       return;
     }
-    if (type === 'run.started') histories.reset(runId);
+    if (type === 'run.started' && !database) histories.reset(runId);
     refreshSoon();
   });
   refresh();
   life.every(POLL_MS, refresh);
+}
+
+// ---- #/databases and #/databases/N ----------------------------------------------------------
+
+// A long sweep would flood the cell: its ends and count instead.
+function anglesText(phi) {
+  if (phi.length <= 7) return phi.map((p) => num(p, 1)).join(', ');
+  return `${num(phi[0], 1)} … ${num(phi[phi.length - 1], 1)} (${phi.length} angles)`;
+}
+
+function databasesTable() {
+  const t = table(['Database', 'Study', 'Run', 'α [deg]', 'Mach', 'C_lp [per rad]',
+    'Roll angles φ [deg]', 'Created']);
+  t.node.classList.add('databases');
+  return {
+    node: t.node,
+    update(databases) {
+      updateRows(t.tbody, databases.slice().reverse(), (d) => d.id, (d) => [
+        el('a', { href: `#/databases/${d.id}` }, `#${d.id}`),
+        el('a', { href: `#/studies/${d.study_id}` }, `#${d.study_id}`),
+        el('a', { href: `#/runs/${d.run_id}` }, `#${d.run_id}`),
+        num(d.alpha_deg, 2), num(d.mach, 3), sig(d.clp), anglesText(d.phi_deg), when(d.created_at),
+      ]);
+    },
+  };
+}
+
+function pointsTable() {
+  const t = table(['Item', 'Sweep', 'δ [deg]', 'φ [deg]', 'C_l', 'C_L', 'Cycles',
+    'Residual drop [orders]', 'Converged', 'Breakdown port / starboard [x/c_r]']);
+  t.node.classList.add('points');
+  return {
+    node: t.node,
+    update(points) {
+      updateRows(t.tbody, points, (p) => p.item, (p) => [
+        p.item, p.sweep, num(p.delta_deg, 2), num(p.phi_deg, 2), sig(p.Cl), sig(p.CL),
+        p.cycles, num(p.residual_drop_orders, 2),
+        el('span', { class: p.converged ? null : 'not-converged' }, yesNo(p.converged)),
+        `${num(p.breakdown_port_x)} / ${num(p.breakdown_starboard_x)}`,
+      ]);
+    },
+  };
+}
+
+function databasesView(root, life) {
+  const databases = databasesTable();
+  const empty = el('p', { class: 'hint', hidden: true },
+    'No databases yet: a study whose case has model.engine "database" builds one.');
+  root.append(el('h1', {}, 'Databases'),
+    el('p', { class: 'hint' }, 'The aerodynamic databases of the database runs: steady ' +
+      'C_l(φ) and C_lδ(φ) up and down in roll angle, and the roll damping C_lp. A level-2 case ' +
+      'uses one by its id in model.database.'),
+    el('div', { class: 'table-scroll' }, databases.node), empty);
+  const refresh = guarded(life, async () => {
+    const { data } = await api('api/databases', { signal: life.signal });
+    empty.hidden = data.databases.length > 0;
+    databases.update(data.databases);
+  });
+  refresh();
+  life.every(POLL_MS, refresh);
+}
+
+function dampingSummary(d) {
+  const fit = d.free_decay_fit;
+  return summaryList([
+    ['C_lp [per rad]', sig(d.clp)],
+    ['Forced oscillation: C_l0, C_lφ [per rad]', `${sig(d.cl0, 3)}, ${sig(d.cl_phi)}`],
+    ['Forced-oscillation fit', `R² ${sig(d.r_squared)} over ${d.samples} steps`],
+    ['Free-decay frequency it predicts', d.predicted_frequency === null ? 'none (no oscillation)'
+      : `${num(d.predicted_frequency, 4)} rad per unit τ`],
+    ['C_lp from the free decay [per rad]', fit ? sig(d.clp_free_decay) : 'not fitted'],
+    ...(fit ? [
+      ['Free-decay fit', `σ ${num(fit.damping, 4)} ± ${num(fit.damping_stderr, 4)} per unit τ, ` +
+        `ω ${num(fit.frequency, 4)}, R² ${sig(fit.r_squared, 3)}`],
+      ['Free decay / forced oscillation C_lp', num(d.clp_free_decay / d.clp, 2)],
+    ] : []),
+  ]);
+}
+
+function databaseView(root, life, databaseId) {
+  const heading = el('h1', {}, `Database ${databaseId}`);
+  const back = el('p', {}, el('a', { href: '#/databases' }, '← Databases'));
+  const summary = el('div');
+  const damping = el('div');
+  const { grid, plots } = plotGrid(life, [CL_OF_PHI, CL_DELTA_OF_PHI]);
+  const loops = table(['φ low [deg]', 'φ high [deg]', 'Largest |C_l up − C_l down|']);
+  loops.node.classList.add('hysteresis');
+  const loopsHint = el('p', { class: 'hint' });
+  const deltaInput = el('input', { id: 'equilibria-delta', type: 'number', min: -10, max: 10,
+    step: 'any', value: 0, required: true });
+  const deltaForm = el('form', { class: 'inline-form' },
+    el('label', { for: 'equilibria-delta' }, 'Elevon deflection δ [deg]'), deltaInput,
+    el('button', { type: 'submit' }, 'Find the equilibria'));
+  const equilibria = table(['Branch', 'φ [deg]', 'dC_l/dφ [per rad]', 'Stable', 'Branch only']);
+  equilibria.node.classList.add('equilibria');
+  const equilibriaHint = el('p', { class: 'hint', 'aria-live': 'polite' });
+  const points = pointsTable();
+  // For tests and the console.
+  const exposed = { id: databaseId, cl: null, points: [], equilibria: null };
+  window.rollsimDatabase = exposed;
+  root.append(heading, back, summary,
+    el('section', {}, el('h2', {}, 'Roll damping'), damping),
+    el('section', { class: 'coefficients-section' }, el('h2', {}, 'Static coefficients'),
+      el('p', { class: 'hint' }, 'The level-2 table: the up sweep solid, the down sweep dashed; ' +
+        'shaded, the hysteresis loops, where the sweeps differ.'),
+      grid, el('div', { class: 'table-scroll' }, loops.node), loopsHint),
+    el('section', {}, el('h2', {}, 'Static equilibria'),
+      el('p', { class: 'hint' }, 'The zeros of C_l(φ) + C_lδ(φ) δ on each sweep and on the ' +
+        'outward branch (the up sweep for φ ≥ 0, the down sweep below: what the level-2 model ' +
+        'without memory reads). Stable: a restoring slope; a jump of the outward branch has ' +
+        'none. Branch only: inside a hysteresis loop, where the other sweep lacks it.'),
+      deltaForm, el('div', { class: 'table-scroll' }, equilibria.node), equilibriaHint),
+    el('section', {}, el('h2', {}, 'Steady points'),
+      el('div', { class: 'table-scroll' }, points.node)));
+
+  const equilibriaAsk = latest();
+  const showEquilibria = guarded(life, async () => {
+    if (!deltaInput.reportValidity()) return;
+    const isLatest = equilibriaAsk();
+    const { data } = await api(`api/databases/${databaseId}/equilibria?delta_deg=` +
+      `${encodeURIComponent(deltaInput.value)}`, { signal: life.signal });
+    if (!isLatest()) return;
+    updateRows(equilibria.tbody, data.equilibria, (e) => `${e.branch} ${e.phi_deg}`, (e) => [
+      e.branch, num(e.phi_deg, 2),
+      e.slope_per_rad === null ? 'jump' : sig(e.slope_per_rad, 3),
+      yesNo(e.stable), yesNo(e.branch_only),
+    ]);
+    equilibriaHint.textContent = data.equilibria.length === 0
+      ? `No equilibrium in the table's range at δ = ${num(data.delta_deg, 2)}°: the rolling ` +
+        'moment keeps one sign.'
+      : `${data.equilibria.length} equilibria at δ = ${num(data.delta_deg, 2)}°.`;
+    exposed.equilibria = data;
+  });
+  deltaForm.addEventListener('submit', (e) => {
+    e.preventDefault();
+    showEquilibria();
+  });
+  deltaInput.addEventListener('change', showEquilibria);
+
+  // A database never changes once registered: one fetch.
+  guarded(life, async () => {
+    const { data: db } = await api(`api/databases/${databaseId}`, { signal: life.signal });
+    heading.textContent = `Database ${db.id}: α ${num(db.alpha_deg, 2)}°, Mach ${num(db.mach, 3)}`;
+    back.append(' · ', el('a', { href: `#/studies/${db.study_id}` }, `Study ${db.study_id}`),
+      ' · ', el('a', { href: `#/runs/${db.run_id}` }, `Run ${db.run_id}`));
+    const deltas = [...new Set(db.points.map((p) => p.delta_deg))];
+    summary.replaceChildren(summaryList([
+      ['Roll angles φ [deg]', anglesText(db.phi_deg)],
+      ['Elevon deflections δ [deg]', deltas.map((d) => num(d, 2)).join(', ')],
+      ['Steady points', `${db.points.length}, ${db.points.filter((p) => p.converged).length} ` +
+        'converged'],
+      ['Created', when(db.created_at)],
+      ['File', el('code', {}, db.path)],
+      ['SHA-256', el('code', { title: db.sha256 }, db.sha256.slice(0, 16))],
+    ]));
+    damping.replaceChildren(dampingSummary(db.damping));
+    const bands = hysteresisBands(db.hysteresis, db.table.phi_deg);
+    const cl = tableSeries(db.table, 'cl');
+    plots.get('Cl').update(cl, bands);
+    plots.get('cl_delta').update(tableSeries(db.table, 'cl_delta'), bands);
+    updateRows(loops.tbody, db.hysteresis, (h) => `${h.phi_low_deg} ${h.phi_high_deg}`, (h) => [
+      h.phi_low_deg === null ? 'open' : num(h.phi_low_deg, 2),
+      h.phi_high_deg === null ? 'open' : num(h.phi_high_deg, 2),
+      sig(h.max_cl_difference, 3),
+    ]);
+    loops.node.hidden = db.hysteresis.length === 0;
+    loopsHint.textContent = db.hysteresis.length === 0
+      ? `No hysteresis loop: the sweeps agree to within ${db.hysteresis_tolerance} in C_l at ` +
+        'every roll angle.'
+      : `Loops: where the sweeps differ by more than ${db.hysteresis_tolerance} in C_l; open: ` +
+        'the loop runs past the end of the table.';
+    points.update(db.points);
+    exposed.points = db.points;
+    exposed.cl = Object.fromEntries(cl.map((s) => [s.key, { phi: s.x, cl: s.y }]));
+    await showEquilibria();
+  })();
 }
 
 // ---- routing ------------------------------------------------------------------------------
@@ -792,6 +1084,8 @@ const ROUTES = [
   [/^#\/submit$/, submitView],
   [/^#\/studies\/(\d+)$/, (root, life, id) => studyView(root, life, Number(id))],
   [/^#\/runs\/(\d+)$/, (root, life, id) => runView(root, life, Number(id))],
+  [/^#\/databases$/, databasesView],
+  [/^#\/databases\/(\d+)$/, (root, life, id) => databaseView(root, life, Number(id))],
 ];
 
 let current = null;

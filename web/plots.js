@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Overlaid history plots on uPlot (the global `uPlot` of vendor/uPlot.iife.min.js): one plot per
-// quantity, one series per run, with optional shaded tau windows (the classified equilibria).
-// A plot is rebuilt only when its set of series changes; new rows only replace its data.
+// Overlaid plots on uPlot (the global `uPlot` of vendor/uPlot.iife.min.js): one plot per
+// quantity, one series per run (or per sweep of a database), with optional shaded windows of x
+// (the classified equilibria in tau, the hysteresis loops in phi). A plot is rebuilt only when
+// its set of series changes; new rows only replace its data.
 
 /* global uPlot */
 
@@ -28,7 +29,8 @@ function plotWidth(container) {
 }
 
 // Shades each band over the plotting area, before the series are drawn, with its label in
-// staggered rows so that adjacent windows stay readable.
+// staggered rows so that adjacent windows stay readable, and moved left where it would run past
+// the plot's right edge.
 function drawBands(u, bands) {
   const { ctx, bbox } = u;
   const dpr = window.devicePixelRatio || 1;
@@ -42,7 +44,7 @@ function drawBands(u, bands) {
     const left = Math.max(bbox.left, Math.min(a, b));
     const right = Math.min(bbox.left + bbox.width, Math.max(a, b, Math.min(a, b) + 2 * dpr));
     if (!(right > left)) return;
-    ctx.fillStyle = BAND_COLOURS[band.classification] || OTHER_BAND;
+    ctx.fillStyle = band.colour || BAND_COLOURS[band.classification] || OTHER_BAND;
     // The end window often spans most of the run: lighter, with its edges dashed, so that the
     // hold windows inside it stay visible.
     ctx.globalAlpha = band.kind === 'end' ? 0.45 : 1;
@@ -55,13 +57,36 @@ function drawBands(u, bands) {
       ctx.setLineDash([]);
     }
     ctx.fillStyle = '#333';
-    ctx.fillText(band.label, left + 3 * dpr, bbox.top + (13 + 13 * (n % 3)) * dpr);
+    const x = Math.max(bbox.left, Math.min(left + 3 * dpr,
+      bbox.left + bbox.width - ctx.measureText(band.label).width - 3 * dpr));
+    ctx.fillText(band.label, x, bbox.top + (13 + 13 * (n % 3)) * dpr);
   });
   ctx.restore();
 }
 
-export class HistoryPlot {
-  // options: {title, yLabel, spanGaps}
+// uPlot's default tick labels have at most three decimals, which makes a narrow range such as
+// C_ldelta's (0.1883 to 0.1899) read 0.189, 0.189, 0.19: as many decimals as the tick spacing has.
+function tickLabels(u, ticks, axis, space, spacing) {
+  const [mantissa, exponent] = spacing.toExponential(3).split('e');
+  const decimals = mantissa.replace(/\.?0+$/, '').split('.')[1]?.length ?? 0;
+  const digits = Math.min(20, Math.max(0, decimals - Number(exponent)));
+  return ticks.map((v) => (v === null ? '' : v.toFixed(digits)));
+}
+
+// uPlot's default y axis width, widened to the longest tick label (a long one would run into the
+// axis label). uPlot asks again on each layout cycle: keeping the first answer lets it settle.
+const Y_AXIS_SIZE = 50;
+
+function yAxisSize(u, values, axis, cycle) {
+  if (cycle > 1) return u.axes[axis]._size;
+  const longest = (values || []).reduce((a, v) => (v.length > a.length ? v : a), '');
+  u.ctx.font = u.axes[axis].font[0];
+  return Math.max(Y_AXIS_SIZE, Math.ceil(u.axes[axis].ticks.size + u.axes[axis].gap +
+    u.ctx.measureText(longest).width / (window.devicePixelRatio || 1)));
+}
+
+export class OverlayPlot {
+  // options: {title, xLabel (default τ), yLabel, spanGaps}
   constructor(container, options) {
     this.container = container;
     this.options = options;
@@ -72,11 +97,11 @@ export class HistoryPlot {
     this.resizer.observe(container);
   }
 
-  // series: [{key, label, colour, x: [...], y: [...]}]; bands: [{start, end, label,
-  // classification, kind}].
+  // series: [{key, label, colour, dash, x: [...] ascending, y: [...]}]; bands: [{start, end,
+  // label, classification or colour, kind}].
   update(series, bands = []) {
     this.bands = bands;
-    const signature = JSON.stringify(series.map((s) => [s.key, s.label, s.colour]));
+    const signature = JSON.stringify(series.map((s) => [s.key, s.label, s.colour, s.dash]));
     const data = series.length > 0
       ? uPlot.join(series.map((s) => [s.x, s.y]))
       : [[]];
@@ -90,17 +115,20 @@ export class HistoryPlot {
 
   build(series, data) {
     if (this.plot) this.plot.destroy();
+    const xLabel = this.options.xLabel || 'τ';
     const opts = {
       title: this.options.title,
       width: plotWidth(this.container),
       height: HEIGHT,
       scales: { x: { time: false } },
-      axes: [{ label: 'τ' }, { label: this.options.yLabel }],
+      axes: [{ label: xLabel, values: tickLabels },
+        { label: this.options.yLabel, values: tickLabels, size: yAxisSize }],
       series: [
-        { label: 'τ' },
+        { label: xLabel },
         ...series.map((s) => ({
           label: s.label,
           stroke: s.colour,
+          dash: s.dash,
           width: 1.5,
           spanGaps: this.options.spanGaps !== false,
         })),

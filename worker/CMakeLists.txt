@@ -2,6 +2,7 @@
 # rollsim_worker: the worker's loop over a RunBackend, on the study database (local) or the REST
 # API (remote); rollsim-worker: its command line.
 add_library(rollsim_worker
+  database_job.cpp
   heartbeat.cpp
   job_runner.cpp
   local_backend.cpp

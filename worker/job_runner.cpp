@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "io/sha256.hpp"
 #include "outcome_rows.hpp"
 #include "run/run_loop.hpp"
+#include "verified_checkpoint.hpp"
 
 namespace rollsim::worker {
 namespace {
@@ -23,56 +25,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-// The step of DIR/checkpoints/step-<digits>.h5.
-int step_of_checkpoint(const std::string& path) {
-  const std::string name = std::filesystem::path(path).stem().string();
-  return std::stoi(name.substr(name.find('-') + 1));
-}
-
-// The newest registered checkpoint whose file can be had (fetched into `dir` if it is elsewhere),
-// has the registered SHA-256, reads back and belongs to this run's fingerprint; each one passed
-// over is reported.
-std::optional<io::Checkpoint> newest_verified(RunBackend& backend,
-                                              const server::Lease& lease,
-                                              const std::string& dir,
-                                              const std::string& fingerprint) {
-  for (const server::CheckpointRow& row : backend.checkpoints(lease)) {
-    const auto skip = [&](const std::string& why) {
-      std::fprintf(stderr,
-                   "worker: run %lld: checkpoint of step %d passed over: %s\n",
-                   static_cast<long long>(lease.run_id),
-                   row.step,
-                   why.c_str());
-    };
-    std::string path;
-    try {
-      path = backend.fetch_checkpoint(lease, row, dir);
-    } catch (const std::exception& e) {
-      skip(e.what());
-      continue;
-    }
-    if (!std::filesystem::exists(path)) {
-      skip(path + " is missing");
-      continue;
-    }
-    if (io::sha256_file_hex(path) != row.sha256) {
-      skip(path + " does not have its registered SHA-256");
-      continue;
-    }
-    try {
-      io::Checkpoint c = io::read_checkpoint(path);
-      if (c.meta.fingerprint != fingerprint) {
-        skip("its fingerprint " + c.meta.fingerprint + " is not the run's " + fingerprint);
-        continue;
-      }
-      return c;
-    } catch (const std::exception& e) {
-      skip(e.what());
-    }
-  }
-  return std::nullopt;
 }
 
 }  // namespace
@@ -132,8 +84,10 @@ RunEnd JobRunner::run_claimed(const server::Claim& claim) {
     backend_->fail_run(lease, std::string("case: ") + e.what());
     return RunEnd::kFailed;
   }
-  if (claim.engine != "level3") {
-    backend_->fail_run(lease, "engine '" + claim.engine + "' is not one this worker runs");
+  if (claim.engine != engine_name(spec.model.engine)) {
+    backend_->fail_run(lease,
+                       "the run's engine '" + claim.engine + "' is not its case's model.engine '" +
+                           std::string(engine_name(spec.model.engine)) + "'");
     return RunEnd::kFailed;
   }
   const std::string fingerprint = run_fingerprint(spec);
@@ -144,14 +98,17 @@ RunEnd JobRunner::run_claimed(const server::Claim& claim) {
     return RunEnd::kFailed;
   }
 
+  if (spec.model.engine == EngineKind::kDatabase) return run_database(claim, spec, fingerprint);
+
   Heartbeat heartbeat(connect_(), lease, settings_.heartbeat_s);
-  std::optional<flow::Simulation> sim;
+  std::unique_ptr<run::SteppedRun> sim;
   std::vector<flow::StepRecord> pending;  // rows not yet in the store
   try {
     const std::string dir = settings_.data_dir + "/runs/" + std::to_string(id);
     std::filesystem::create_directories(dir);
     io::CheckpointStore store(dir);
-    std::optional<io::Checkpoint> resumed = newest_verified(*backend_, lease, dir, fingerprint);
+    std::optional<io::Checkpoint> resumed =
+        newest_verified(*backend_, lease, dir, fingerprint, io::read_checkpoint);
     const std::optional<int> resumed_step =
         resumed ? std::optional(resumed->state.step) : std::nullopt;
     // The stored history is exactly what the run continues from.
@@ -159,10 +116,11 @@ RunEnd JobRunner::run_claimed(const server::Claim& claim) {
     if (resumed) {
       std::printf(
           "worker: run %lld resumes at step %d (tau %g)\n", id, *resumed_step, resumed->tau);
-      sim.emplace(flow::Simulation::resume(spec, std::move(resumed->state)));
+      sim = run::resume_run(spec, std::move(resumed->state));
     } else {
-      std::printf("worker: run %lld starts (%s)\n", id, spec.name.c_str());
-      sim.emplace(run::start_simulation(spec, {}));
+      sim = run::start_run(spec, {});
+      std::printf(
+          "worker: run %lld starts (%s: %s)\n", id, spec.name.c_str(), sim->describe().c_str());
       pending = sim->state().history;
     }
     std::fflush(stdout);
@@ -177,7 +135,7 @@ RunEnd JobRunner::run_claimed(const server::Claim& claim) {
       return seconds_since(started) / done * (sim->steps_total() - sim->state().step);
     };
     const auto send = [&](std::optional<server::CheckpointRow> checkpoint) {
-      server::ProgressReport report{std::move(pending), std::move(checkpoint), {}, eta()};
+      server::ProgressReport report{std::move(pending), {}, std::move(checkpoint), {}, eta()};
       pending.clear();
       if (report.checkpoint) {
         for (const std::string& path : store.list()) {

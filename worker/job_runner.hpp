@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "case/case.hpp"
 #include "run_backend.hpp"
 
 namespace rollsim::worker {
@@ -44,6 +45,11 @@ class JobRunner {
 
  private:
   bool stopping() const { return stop_signal_ != 0; }
+  // A run of engine "database" (worker/database_job.cpp): the builder's items one by one, each
+  // followed by a checkpoint and a report of its point, then the database file registered.
+  RunEnd run_database(const server::Claim& claim,
+                      const CaseSpec& spec,
+                      const std::string& fingerprint);
 
   WorkerSettings settings_;
   std::function<std::unique_ptr<RunBackend>()> connect_;

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#include "io/aero_database_hdf5.hpp"
 #include "run_backend.hpp"
 
 namespace rollsim::worker {
@@ -40,6 +41,13 @@ std::string LocalBackend::fetch_checkpoint(const server::Lease&,
                                            const server::CheckpointRow& row,
                                            const std::string&) {
   return row.path;
+}
+
+std::optional<std::int64_t> LocalBackend::complete_database(const server::Lease& lease,
+                                                            const std::string& local_path,
+                                                            const std::string& sha256) {
+  return results_.complete_database(
+      lease, io::read_aero_database(local_path).database, local_path, sha256);
 }
 
 }  // namespace rollsim::worker

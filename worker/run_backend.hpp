@@ -5,6 +5,7 @@
 // Every call but claim carries the lease; the writes return false (nullopt) once it is lost.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,6 +42,12 @@ class RunBackend {
   virtual std::string fetch_checkpoint(const server::Lease& lease,
                                        const server::CheckpointRow& row,
                                        const std::string& run_dir) = 0;
+  // A database run's end: the database file `local_path` (just written, with this SHA-256)
+  // made the service's and registered; returns the database's id, nullopt once the lease is
+  // lost.
+  virtual std::optional<std::int64_t> complete_database(const server::Lease& lease,
+                                                        const std::string& local_path,
+                                                        const std::string& sha256) = 0;
 };
 
 // The study database on this machine, through its own connection.
@@ -66,6 +73,10 @@ class LocalBackend : public RunBackend {
   std::string fetch_checkpoint(const server::Lease& lease,
                                const server::CheckpointRow& row,
                                const std::string& run_dir) override;
+  // The file stays where it is, as the database's.
+  std::optional<std::int64_t> complete_database(const server::Lease& lease,
+                                                const std::string& local_path,
+                                                const std::string& sha256) override;
 
  private:
   server::Db db_;

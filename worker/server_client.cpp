@@ -150,6 +150,33 @@ struct RemoteBackend::Impl {
     return accepted(what, post(what, run_path(lease, "/lease/" + action), body, retry_for_s));
   }
 
+  // PUTs the file at `local_path` (with its SHA-256) to `path` under the lease: the answer when
+  // accepted, nullopt once the lease is lost.
+  std::optional<json> put_file(const server::Lease& lease,
+                               const std::string& path,
+                               const std::string& local_path,
+                               const std::string& sha256) {
+    const std::string what = "upload of " + local_path;
+    const httplib::Headers headers = {{"X-Lease-Token", lease.token}, {"X-Content-SHA256", sha256}};
+    const std::size_t size = std::filesystem::file_size(local_path);
+    const Reply r = call(what, settings.retry_for_s, [&] {
+      auto file = std::make_shared<std::ifstream>(local_path, std::ios::binary);
+      return client.Put(
+          path,
+          headers,
+          size,
+          [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+            std::vector<char> buffer(std::min<std::size_t>(length, 1 << 16));
+            file->seekg(static_cast<std::streamoff>(offset));
+            file->read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+            return static_cast<bool>(*file) && sink.write(buffer.data(), buffer.size());
+          },
+          "application/x-hdf5");
+    });
+    if (!accepted(what, r)) return std::nullopt;
+    return parse_answer(what, r);
+  }
+
   RemoteSettings settings;
   httplib::Client client;
 };
@@ -249,30 +276,25 @@ std::optional<std::string> RemoteBackend::upload_checkpoint(const server::Lease&
                                                             const std::string& local_path,
                                                             int step,
                                                             const std::string& sha256) {
-  const std::string what = "upload of " + local_path;
-  const std::string path = run_path(lease, "/lease/checkpoint?step=" + std::to_string(step));
-  const httplib::Headers headers = {{"X-Lease-Token", lease.token}, {"X-Content-SHA256", sha256}};
-  const std::size_t size = std::filesystem::file_size(local_path);
-  const Reply r = impl_->call(what, impl_->settings.retry_for_s, [&] {
-    auto file = std::make_shared<std::ifstream>(local_path, std::ios::binary);
-    return impl_->client.Put(
-        path,
-        headers,
-        size,
-        [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
-          std::vector<char> buffer(std::min<std::size_t>(length, 1 << 16));
-          file->seekg(static_cast<std::streamoff>(offset));
-          file->read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-          return static_cast<bool>(*file) && sink.write(buffer.data(), buffer.size());
-        },
-        "application/x-hdf5");
-  });
-  if (!accepted(what, r)) return std::nullopt;
-  const json answer = parse_answer(what, r);
-  if (!answer.contains("path") || !answer["path"].is_string()) {
-    throw std::runtime_error(what + ": the answer names no path");
+  const std::optional<json> answer = impl_->put_file(
+      lease, run_path(lease, "/lease/checkpoint?step=" + std::to_string(step)), local_path, sha256);
+  if (!answer) return std::nullopt;
+  if (!answer->contains("path") || !(*answer)["path"].is_string()) {
+    throw std::runtime_error("upload of " + local_path + ": the answer names no path");
   }
-  return answer["path"].get<std::string>();
+  return (*answer)["path"].get<std::string>();
+}
+
+std::optional<std::int64_t> RemoteBackend::complete_database(const server::Lease& lease,
+                                                             const std::string& local_path,
+                                                             const std::string& sha256) {
+  const std::optional<json> answer =
+      impl_->put_file(lease, run_path(lease, "/lease/database"), local_path, sha256);
+  if (!answer) return std::nullopt;
+  if (!answer->contains("database") || !(*answer)["database"].is_number_integer()) {
+    throw std::runtime_error("upload of " + local_path + ": the answer names no database");
+  }
+  return (*answer)["database"].get<std::int64_t>();
 }
 
 std::string RemoteBackend::fetch_checkpoint(const server::Lease& lease,

@@ -57,6 +57,10 @@ class RemoteBackend : public RunBackend {
   std::string fetch_checkpoint(const server::Lease& lease,
                                const server::CheckpointRow& row,
                                const std::string& run_dir) override;
+  // Uploaded to the server, which reads and registers it.
+  std::optional<std::int64_t> complete_database(const server::Lease& lease,
+                                                const std::string& local_path,
+                                                const std::string& sha256) override;
 
  private:
   struct Impl;  // holds the httplib client: its header stays out of this one

@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 
+#include "app/database_command.hpp"
 #include "app/grid_command.hpp"
 #include "app/run_command.hpp"
 #include "app/steady_command.hpp"
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   rollsim::app::add_grid_command(app);
   rollsim::app::add_steady_command(app);
   rollsim::app::add_run_command(app);
+  rollsim::app::add_database_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

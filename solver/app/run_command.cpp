@@ -16,7 +16,7 @@
 
 #include "app/case_file.hpp"
 #include "case/case_json.hpp"
-#include "flow/simulation.hpp"
+#include "flow/simulation_state.hpp"
 #include "io/checkpoint.hpp"
 #include "io/history_file.hpp"
 #include "run/run_loop.hpp"
@@ -69,10 +69,10 @@ void print_progress(const flow::StepRecord& r, int steps_total, double wall_s, d
 }
 
 // The steady start, or the newest usable checkpoint of the directory.
-flow::Simulation start_or_resume(const CaseSpec& spec,
-                                 const RunOptions& o,
-                                 const io::CheckpointStore& store,
-                                 std::optional<int>& resumed_from) {
+std::unique_ptr<run::SteppedRun> start_or_resume(const CaseSpec& spec,
+                                                 const RunOptions& o,
+                                                 const io::CheckpointStore& store,
+                                                 std::optional<int>& resumed_from) {
   if (o.resume) {
     std::vector<std::string> warnings;
     std::optional<io::Checkpoint> c = store.load_newest(run_fingerprint(spec), warnings);
@@ -80,7 +80,7 @@ flow::Simulation start_or_resume(const CaseSpec& spec,
     if (c) {
       resumed_from = c->state.step;
       std::printf("run: resuming at step %d (tau %g)\n", c->state.step, c->tau);
-      return flow::Simulation::resume(spec, std::move(c->state));
+      return run::resume_run(spec, std::move(c->state));
     }
     std::printf("run: no checkpoint in %s, starting\n", o.dir.c_str());
   } else if (!store.list().empty()) {
@@ -89,7 +89,7 @@ flow::Simulation start_or_resume(const CaseSpec& spec,
                              "another --dir");
   }
   const int every = std::max(1, spec.output.progress_every * 10);
-  return run::start_simulation(spec, [&](const flow::CycleRecord& r) {
+  return run::start_run(spec, [&](const flow::CycleRecord& r) {
     if (r.cycle % every != 0 && r.cycle != 1) return;
     std::printf("steady start: cycle %4d/%d  residual %.3e  Cl %+.4e\n",
                 r.cycle,
@@ -113,18 +113,15 @@ int run(const RunOptions& o) {
   std::signal(SIGTERM, request_stop);
   std::signal(SIGINT, request_stop);
   std::optional<int> resumed_from;
-  flow::Simulation sim = start_or_resume(spec, o, store, resumed_from);
+  const std::unique_ptr<run::SteppedRun> started = start_or_resume(spec, o, store, resumed_from);
+  run::SteppedRun& sim = *started;
   const std::string csv = o.dir + "/history.csv";
   // The history file is exactly the checkpoint's rows: rows written after it are dropped.
   io::write_history_csv(csv, sim.state().history);
   io::HistoryCsvAppender history(csv);
-  const grid::CoGridTopology& t = sim.topology();
-  std::printf("run: %s, %s grid %d x %d x %d, %d steps of dtau %g to tau %g, %d threads\n",
+  std::printf("run: %s, %s, %d steps of dtau %g to tau %g, %d threads\n",
               spec.name.c_str(),
-              spec.grid.preset.c_str(),
-              t.ni,
-              t.nj,
-              t.nk,
+              sim.describe().c_str(),
               sim.steps_total(),
               spec.time.dtau,
               spec.time.tau_end,
@@ -160,9 +157,7 @@ int run(const RunOptions& o) {
 
   const flow::StepRecord& last = sim.state().history.back();
   const double wall = clock.seconds();
-  const flow::StepCosts& costs = sim.costs();
-  const double cells = static_cast<double>(sim.state().U.size());
-  const nlohmann::json summary = {
+  nlohmann::json summary = {
       {"case", spec.name},
       {"run_fingerprint", run_fingerprint(spec)},
       {"steps", last.step},
@@ -176,10 +171,6 @@ int run(const RunOptions& o) {
       {"finished", !stopped},
       {"resumed_from_step", resumed_from ? nlohmann::json(*resumed_from) : nlohmann::json()},
       {"checkpoints", loop.checkpoints},
-      {"inner_cycles_per_step", costs.steps > 0 ? double(costs.inner_cycles) / costs.steps : 0.0},
-      {"us_per_cell_step", costs.steps > 0 ? 1e6 * costs.step_s / costs.steps / cells : 0.0},
-      {"grid_motion_share", costs.step_s > 0.0 ? costs.grid_motion_s / costs.step_s : 0.0},
-      {"forces_share", costs.step_s > 0.0 ? costs.forces_s / costs.step_s : 0.0},
       {"checkpoint_s", loop.checkpoint_s},
       {"checkpoint_share", wall > 0.0 ? loop.checkpoint_s / wall : 0.0},
       {"first_checkpoint_s", first_checkpoint_s ? nlohmann::json(*first_checkpoint_s) : nullptr},
@@ -187,6 +178,8 @@ int run(const RunOptions& o) {
       {"wall_s", wall},
       {"dir", o.dir},
   };
+  summary.update(sim.cost_figures());
+  summary["engine"] = engine_name(spec.model.engine);
   std::cout << summary.dump() << std::endl;
   return stopped ? 128 + static_cast<int>(g_stop_signal) : 0;
 }

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "core/state.hpp"
+#include "dynamics/level2.hpp"
 #include "flux/jst.hpp"
 #include "flux/muscl.hpp"
 #include "flux/roe.hpp"
@@ -230,6 +231,56 @@ void validate_output(const OutputSettings& o) {
   }
 }
 
+void validate_model(const ModelSettings& m, const FlowSettings& flow) {
+  check_at_least("model.database", m.database, 0);
+  check("model.hysteresis_tolerance", m.hysteresis_tolerance, at_least(0.0));
+  const bool level2 = m.engine == EngineKind::kLevel2 || m.engine == EngineKind::kLevel2Hysteresis;
+  if (!m.table) {
+    if (level2) fail("model.table", "the level-2 engines need a table (a database's table.json)");
+    return;
+  }
+  dynamics::validate_table(*m.table);
+  // The table holds one angle of attack and Mach number: a case at others would silently read
+  // the coefficients of another flow.
+  if (m.table->alpha_deg != flow.alpha_deg) {
+    fail("model.table.alpha_deg",
+         show(m.table->alpha_deg) + " is not flow.alpha_deg " + show(flow.alpha_deg));
+  }
+  if (m.table->mach != flow.mach) {
+    fail("model.table.mach", show(m.table->mach) + " is not flow.mach " + show(flow.mach));
+  }
+}
+
+void validate_database(const DatabaseSettings& d) {
+  check("database.phi_min_deg", d.phi_min_deg, closed_interval(-90.0, 90.0));
+  check("database.phi_max_deg", d.phi_max_deg, closed_interval(-90.0, 90.0));
+  if (!(d.phi_max_deg > d.phi_min_deg)) {
+    fail("database.phi_max_deg",
+         show(d.phi_max_deg) + " is not above phi_min_deg " + show(d.phi_min_deg));
+  }
+  check("database.phi_step_deg", d.phi_step_deg, at_least(0.25));
+  const double intervals = (d.phi_max_deg - d.phi_min_deg) / d.phi_step_deg;
+  if (std::abs(intervals - std::round(intervals)) > 1e-9 * intervals || intervals > 360.0) {
+    fail(
+        "database.phi_step_deg",
+        show(d.phi_step_deg) + " does not divide phi_max_deg - phi_min_deg into at most 360 steps");
+  }
+  if (d.delta_deg.empty()) fail("database.delta_deg", "needs at least the deflection 0");
+  bool has_zero = false;
+  for (std::size_t n = 0; n < d.delta_deg.size(); ++n) {
+    const std::string path = "database.delta_deg[" + std::to_string(n) + "]";
+    check(path, d.delta_deg[n], closed_interval(-10.0, 10.0));
+    has_zero = has_zero || d.delta_deg[n] == 0.0;
+    for (std::size_t m = 0; m < n; ++m) {
+      if (d.delta_deg[m] == d.delta_deg[n]) fail(path, show(d.delta_deg[n]) + " is listed twice");
+    }
+  }
+  if (!has_zero) fail("database.delta_deg", "must include 0 (the table's C_l is at delta = 0)");
+  check("database.damping_amplitude_deg", d.damping_amplitude_deg, left_open_interval(0.0, 30.0));
+  check("database.damping_reduced_frequency", d.damping_reduced_frequency, above(0.0));
+  check_at_least("database.damping_periods", d.damping_periods, 2);
+}
+
 }  // namespace
 
 void validate(const CaseSpec& spec) {
@@ -241,6 +292,8 @@ void validate(const CaseSpec& spec) {
   validate_motion(spec.motion);
   validate_schedule(spec.schedule);
   validate_output(spec.output);
+  validate_model(spec.model, spec.flow);
+  validate_database(spec.database);
 }
 
 }  // namespace rollsim

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/aero_table.hpp"
+
 namespace rollsim {
 
 struct GridSettings {                      // case key: grid
@@ -138,6 +140,41 @@ struct OutputSettings {              // case key: output
   bool operator==(const OutputSettings&) const = default;
 };
 
+// What computes a run: the coupled CFD, the coefficient-table model without and with memory of
+// vortex breakdown (testcase.md 8), or the steady sweeps that build such a table.
+enum class EngineKind { kLevel3, kLevel2, kLevel2Hysteresis, kDatabase };
+// case values "level3", "level2", "level2-hysteresis", "database"
+
+// The table the memoryless level-2 model reads: the sweep upwards, downwards, or each sweep on
+// the side it leaves phi = 0 towards (up for phi >= 0, down below: the branch reached from
+// the symmetric flow).
+enum class TableBranchKind { kOutward, kUp, kDown };  // case values "outward", "up", "down"
+
+struct ModelSettings {                      // case key: model
+  EngineKind engine = EngineKind::kLevel3;  // see EngineKind
+  int database = 0;  // id of the stored database `table` came from (provenance); 0: none
+  TableBranchKind table_branch = TableBranchKind::kOutward;  // level2 only
+  // level2-hysteresis: the sweeps differ where |C_l up - C_l down| exceeds this
+  double hysteresis_tolerance = 1e-4;
+  std::optional<dynamics::AeroTable> table;  // required by level2 and level2-hysteresis
+
+  bool operator==(const ModelSettings&) const = default;
+};
+
+struct DatabaseSettings {      // case key: database (engine "database")
+  double phi_min_deg = -40.0;  // roll angles swept, from phi_min to phi_max [deg]
+  double phi_max_deg = 40.0;   //
+  double phi_step_deg = 5.0;   // ... in these steps; (max - min) / step must be an integer
+  std::vector<double> delta_deg = {-5.0, 0.0, 5.0};  // elevon deflections, must include 0
+  // Roll damping from a forced oscillation phi = A sin(k tau) about phi = 0 (time.dtau)
+  double damping_amplitude_deg = 4.0;       // A [deg]
+  double damping_reduced_frequency = 0.15;  // k [rad per unit tau]
+  int damping_periods = 3;                  // periods run; the first is left out of the fit
+  bool damping_free_decay = true;  // check C_lp against the decay of a free run from phi = A
+
+  bool operator==(const DatabaseSettings&) const = default;
+};
+
 struct CaseSpec {
   std::string name = "case";  // free text, shown with the results
   GridSettings grid;
@@ -148,6 +185,8 @@ struct CaseSpec {
   MotionSettings motion;
   ScheduleSettings schedule;
   OutputSettings output;
+  ModelSettings model;
+  DatabaseSettings database;
 
   bool operator==(const CaseSpec&) const = default;
 };

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "dynamics/level2.hpp"
 #include "io/sha256.hpp"
 
 namespace rollsim {
@@ -117,6 +118,39 @@ void fields(ConstOr<OutputSettings> auto& s, auto&& field) {
   field("snapshot_tau", s.snapshot_tau);
 }
 
+void fields(ConstOr<dynamics::TableBranch> auto& s, auto&& field) {
+  field("cl", s.cl);
+  field("cl_delta", s.cl_delta);
+}
+
+void fields(ConstOr<dynamics::AeroTable> auto& s, auto&& field) {
+  field("alpha_deg", s.alpha_deg);
+  field("mach", s.mach);
+  field("phi_deg", s.phi_deg);
+  field("up", s.up);
+  field("down", s.down);
+  field("clp", s.clp);
+}
+
+void fields(ConstOr<ModelSettings> auto& s, auto&& field) {
+  field("engine", s.engine);
+  field("database", s.database);
+  field("table_branch", s.table_branch);
+  field("hysteresis_tolerance", s.hysteresis_tolerance);
+  field("table", s.table);
+}
+
+void fields(ConstOr<DatabaseSettings> auto& s, auto&& field) {
+  field("phi_min_deg", s.phi_min_deg);
+  field("phi_max_deg", s.phi_max_deg);
+  field("phi_step_deg", s.phi_step_deg);
+  field("delta_deg", s.delta_deg);
+  field("damping_amplitude_deg", s.damping_amplitude_deg);
+  field("damping_reduced_frequency", s.damping_reduced_frequency);
+  field("damping_periods", s.damping_periods);
+  field("damping_free_decay", s.damping_free_decay);
+}
+
 void fields(ConstOr<CaseSpec> auto& s, auto&& field) {
   field("name", s.name);
   field("grid", s.grid);
@@ -127,6 +161,8 @@ void fields(ConstOr<CaseSpec> auto& s, auto&& field) {
   field("motion", s.motion);
   field("schedule", s.schedule);
   field("output", s.output);
+  field("model", s.model);
+  field("database", s.database);
 }
 
 // A struct with a field list: read and written as a JSON object.
@@ -150,6 +186,14 @@ constexpr EnumName<CouplingKind> kCouplingNames[] = {
     {CouplingKind::kBdf2, "bdf2"},
     {CouplingKind::kPrescribed, "prescribed"},
     {CouplingKind::kFixed, "fixed"}};
+constexpr EnumName<EngineKind> kEngineNames[] = {
+    {EngineKind::kLevel3, "level3"},
+    {EngineKind::kLevel2, "level2"},
+    {EngineKind::kLevel2Hysteresis, "level2-hysteresis"},
+    {EngineKind::kDatabase, "database"}};
+constexpr EnumName<TableBranchKind> kTableBranchNames[] = {{TableBranchKind::kOutward, "outward"},
+                                                           {TableBranchKind::kUp, "up"},
+                                                           {TableBranchKind::kDown, "down"}};
 constexpr EnumName<SegmentKind> kSegmentNames[] = {
     {SegmentKind::kHold, "hold"}, {SegmentKind::kRamp, "ramp"}, {SegmentKind::kBump, "bump"}};
 
@@ -158,6 +202,8 @@ std::span<const EnumName<SchemeKind>> names_of(SchemeKind) { return kSchemeNames
 std::span<const EnumName<CycleKind>> names_of(CycleKind) { return kCycleNames; }
 std::span<const EnumName<CouplingKind>> names_of(CouplingKind) { return kCouplingNames; }
 std::span<const EnumName<SegmentKind>> names_of(SegmentKind) { return kSegmentNames; }
+std::span<const EnumName<EngineKind>> names_of(EngineKind) { return kEngineNames; }
+std::span<const EnumName<TableBranchKind>> names_of(TableBranchKind) { return kTableBranchNames; }
 
 template <class T>
 concept Scalar = std::is_arithmetic_v<T> || std::same_as<T, std::string>;
@@ -238,6 +284,11 @@ void decode(const json& j, const std::string& path, int& value) {
                                            : std::in_range<int>(j.get<std::int64_t>());
   if (!fits) fail(path, shown(j) + " is out of the integer range");
   value = j.get<int>();
+}
+
+void decode(const json& j, const std::string& path, bool& value) {
+  if (!j.is_boolean()) wrong_type(path, "true or false", j);
+  value = j.get<bool>();
 }
 
 void decode(const json& j, const std::string& path, std::string& value) {
@@ -345,24 +396,64 @@ CaseSpec parse_case_text(std::string_view text) {
 
 nlohmann::json to_json(const CaseSpec& spec) { return encode(spec); }
 
+nlohmann::json to_json(const dynamics::AeroTable& table) { return encode(table); }
+
+dynamics::AeroTable parse_table(const nlohmann::json& j) {
+  dynamics::AeroTable table;
+  decode(j, "model.table", table);
+  dynamics::validate_table(table);
+  return table;
+}
+
+std::string_view engine_name(EngineKind engine) {
+  for (const auto& entry : kEngineNames) {
+    if (entry.value == engine) return entry.name;
+  }
+  throw std::invalid_argument("case: engine " + std::to_string(static_cast<int>(engine)) +
+                              " has no name");
+}
+
+std::string_view model_version(EngineKind engine) {
+  switch (engine) {
+    case EngineKind::kLevel3:
+      return "rollsim-level3/1";
+    case EngineKind::kLevel2:
+    case EngineKind::kLevel2Hysteresis:
+      return "rollsim-level2/1";
+    case EngineKind::kDatabase:
+      return "rollsim-database/1";
+  }
+  throw std::invalid_argument("case: engine " + std::to_string(static_cast<int>(engine)) +
+                              " has no model version");
+}
+
 namespace {
 
 // The model version joins the case in each fingerprint: a build whose numerics give other
 // histories for the same case must not resume its checkpoints or match its results.
-std::string fingerprint_of(const nlohmann::json& j) {
-  return io::sha256_hex(std::string(kModelVersion) + "\n" + j.dump());
+std::string fingerprint_of(const CaseSpec& spec, const nlohmann::json& j) {
+  return io::sha256_hex(std::string(model_version(spec.model.engine)) + "\n" + j.dump());
 }
 
 }  // namespace
 
-std::string case_fingerprint(const CaseSpec& spec) { return fingerprint_of(to_json(spec)); }
+std::string case_fingerprint(const CaseSpec& spec) { return fingerprint_of(spec, to_json(spec)); }
 
 std::string run_fingerprint(const CaseSpec& spec) {
   nlohmann::json j = to_json(spec);
   j.erase("name");
   j.erase("output");
   j["time"].erase("tau_end");
-  return fingerprint_of(j);
+  // Settings another engine reads: a level-3 run in a study that compares it with the table
+  // models is the same run as without the table.
+  const EngineKind engine = spec.model.engine;
+  if (engine != EngineKind::kLevel2 && engine != EngineKind::kLevel2Hysteresis) {
+    for (const char* key : {"database", "table", "table_branch", "hysteresis_tolerance"}) {
+      j["model"].erase(key);
+    }
+  }
+  if (engine != EngineKind::kDatabase) j.erase("database");
+  return fingerprint_of(spec, j);
 }
 
 nlohmann::json get_path(const nlohmann::json& j, std::string_view dotted) {

@@ -23,16 +23,27 @@ CaseSpec parse_case_text(std::string_view text);
 // parse_case(to_json(c)) == c.
 nlohmann::json to_json(const CaseSpec& spec);
 
-// Named in every fingerprint: changed whenever the numerics change what a case computes.
-inline constexpr std::string_view kModelVersion = "rollsim-level3/1";
+// The table as the case key model.table holds it (a database's table.json).
+nlohmann::json to_json(const dynamics::AeroTable& table);
 
-// SHA-256 (64 hex digits) of kModelVersion and to_json(spec).dump(): it covers every field, name
+// A table as model.table holds it, checked as the case parser checks it (paths "model.table.*").
+dynamics::AeroTable parse_table(const nlohmann::json& j);
+
+// The case value of an engine ("level3", "level2", ...).
+std::string_view engine_name(EngineKind engine);
+
+// Named in every fingerprint, one per engine: changed whenever the numerics change what a case
+// of that engine computes.
+std::string_view model_version(EngineKind engine);
+
+// SHA-256 (64 hex digits) of model_version and to_json(spec).dump(): it covers every field, name
 // included, and is stable because that dump has sorted keys and shortest round-trip numbers.
 std::string case_fingerprint(const CaseSpec& spec);
 
 // The fingerprint of what decides a run's history: the case without its name, its output
-// settings and time.tau_end (a run may be extended, or its checkpoints made more often, and
-// still continue the same history). A checkpoint resumes only a case with the same one.
+// settings, time.tau_end and the settings of other engines (a level-3 run's model.table) (a run may
+// be extended, or its checkpoints made more often, and still continue the same history). A
+// checkpoint resumes only a case with the same one.
 std::string run_fingerprint(const CaseSpec& spec);
 
 // The value at a dotted object path ("numerics.dissipation.vis4"); throws std::invalid_argument

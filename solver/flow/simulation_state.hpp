@@ -50,6 +50,10 @@ struct SimulationState {
   Array3<Cons> U;                   // cell states at level n (interior cells)
   Array3<Cons> U_prev;              // cell states at level n - 1 (step > 0 only; else empty)
   std::vector<StepRecord> history;  // rows 0 .. step
+  // The level-2 hysteresis model's relays, one per hysteresis loop of its table (0: the up
+  // sweep's branch, 1: the down sweep's); empty for the other engines. Level 2 has no flow:
+  // U, U_prev and the poses stay empty.
+  std::vector<int> branches;
 
   bool operator==(const SimulationState&) const = default;
 };

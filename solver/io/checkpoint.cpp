@@ -127,9 +127,11 @@ void write_checkpoint(const std::string& path,
     f.write_attribute("/", "tau", tau);
     f.write_attribute("/", "case", meta.case_json);
     f.write_attribute("/", "build", std::string(kBuild));
-    f.create_group("/flow");
-    write_cons_dataset(f, "/flow/U", state.U);
-    // No level n - 1 at the start: the dataset is left out.
+    // A level-2 run has no flow; a level-3 run has no level n - 1 at the start.
+    if (state.U.size() != 0) {
+      f.create_group("/flow");
+      write_cons_dataset(f, "/flow/U", state.U);
+    }
     if (state.U_prev.size() != 0) write_cons_dataset(f, "/flow/U_prev", state.U_prev);
     const dynamics::RollHistory& roll = state.roll;
     f.create_group("/roll");
@@ -145,6 +147,11 @@ void write_checkpoint(const std::string& path,
     write_vector(
         f, "/grid/pose_prev", {state.pose_prev.phi, state.pose_prev.delta_deg}, kPoseComponents);
     write_history_datasets(f, state.history);
+    if (!state.branches.empty()) {
+      f.create_group("/model");
+      const std::vector<long> branches(state.branches.begin(), state.branches.end());
+      f.write_dataset("/model/branches", {branches.size()}, branches.data());
+    }
   });
 }
 
@@ -163,8 +170,9 @@ Checkpoint read_checkpoint(const std::string& path) {
   }
   s.step = static_cast<int>(step);
 
-  s.U = read_cons_dataset(f, "/flow/U");
-  if (s.step > 0) s.U_prev = read_cons_dataset(f, "/flow/U_prev");
+  const bool has_flow = f.has_object("/flow/U");
+  if (has_flow) s.U = read_cons_dataset(f, "/flow/U");
+  if (has_flow && s.step > 0) s.U_prev = read_cons_dataset(f, "/flow/U_prev");
   if (s.step > 0 &&
       (s.U_prev.ni() != s.U.ni() || s.U_prev.nj() != s.U.nj() || s.U_prev.nk() != s.U.nk())) {
     throw std::runtime_error(path + ": /flow/U_prev and /flow/U differ in shape");
@@ -184,6 +192,15 @@ Checkpoint read_checkpoint(const std::string& path) {
   s.pose = read_pose(f, "/grid/pose");
   s.pose_prev = read_pose(f, "/grid/pose_prev");
   s.history = read_history_datasets(f);
+  if (f.has_object("/model/branches")) {
+    const std::vector<long> branches = f.read_long_dataset("/model/branches", shape);
+    for (long b : branches) {
+      if (b != 0 && b != 1)
+        throw std::runtime_error(path + ": /model/branches holds " + std::to_string(b) +
+                                 ", neither 0 nor 1");
+      s.branches.push_back(static_cast<int>(b));
+    }
+  }
   return c;
 }
 

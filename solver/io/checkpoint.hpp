@@ -5,11 +5,12 @@
 // the newer cannot be read. Readable with h5py or h5dump alone.
 //
 //   attributes of /: layout_version, kind, fingerprint, run_id, step, tau, case (JSON), build
-//   /flow/U, /flow/U_prev        float64 [nk][nj][ni][5]; no U_prev at step 0
+//   /flow/U, /flow/U_prev        float64 [nk][nj][ni][5]; no U_prev at step 0, no /flow at level 2
 //   /roll/state, /roll/state_prev  float64 [3]: phi [rad], dphi/dtau, C_l at levels n, n - 1
 //   /roll/has_prev               int64 [1]: 1 if level n - 1 exists
 //   /grid/pose, /grid/pose_prev  float64 [2]: phi [rad], delta_deg at levels n, n - 1
 //   /history/<field>             the history so far (layout in history_file.hpp)
+//   /model/branches              int64 [loops]: the level-2 hysteresis relays (0 up, 1 down)
 #pragma once
 
 #include <optional>

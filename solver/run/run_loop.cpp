@@ -4,11 +4,15 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "flow/forces.hpp"
+#include "flow/simulation.hpp"
 #include "io/solution_hdf5.hpp"
 #include "io/vtk_writer.hpp"
+#include "run/level2_run.hpp"
 
 namespace rollsim::run {
 namespace {
@@ -17,28 +21,96 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-void write_snapshot(const flow::Simulation& sim, const std::string& dir) {
-  const flow::FlowLevel& L = sim.finest();
-  const Array3<double> cp =
-      flow::surface_pressure_coefficient(L.block, L.bc, L.W, L.free_stream.p());
-  char name[64];
-  std::snprintf(name, sizeof name, "surface_cp_tau_%08.3f.vtk", sim.tau());
-  std::filesystem::create_directories(dir + "/snapshots");
-  io::write_vtk_surface(dir + "/snapshots/" + name, sim.body_nodes(), sim.topology(), &cp);
+// The coupled CFD (flow::Simulation) as a stepped run.
+class Level3Run final : public SteppedRun {
+ public:
+  explicit Level3Run(flow::Simulation sim) : sim_(std::move(sim)) {}
+
+  const flow::StepRecord& physical_step() override { return sim_.physical_step(); }
+  const flow::SimulationState& state() const override { return sim_.state(); }
+  const CaseSpec& spec() const override { return sim_.spec(); }
+  int steps_total() const override { return sim_.steps_total(); }
+
+  std::string describe() const override {
+    const grid::CoGridTopology& t = sim_.topology();
+    char line[160];
+    std::snprintf(line,
+                  sizeof line,
+                  "level 3, %s grid %d x %d x %d cells",
+                  spec().grid.preset.c_str(),
+                  t.ni,
+                  t.nj,
+                  t.nk);
+    return line;
+  }
+
+  void write_snapshot(const std::string& dir) const override {
+    const flow::FlowLevel& L = sim_.finest();
+    const Array3<double> cp =
+        flow::surface_pressure_coefficient(L.block, L.bc, L.W, L.free_stream.p());
+    char name[64];
+    std::snprintf(name, sizeof name, "surface_cp_tau_%08.3f.vtk", tau());
+    std::filesystem::create_directories(dir + "/snapshots");
+    io::write_vtk_surface(dir + "/snapshots/" + name, sim_.body_nodes(), sim_.topology(), &cp);
+  }
+
+  nlohmann::json cost_figures() const override {
+    const flow::StepCosts& c = sim_.costs();
+    const double cells = static_cast<double>(sim_.state().U.size());
+    return {
+        {"inner_cycles_per_step", c.steps > 0 ? double(c.inner_cycles) / c.steps : 0.0},
+        {"us_per_cell_step", c.steps > 0 ? 1e6 * c.step_s / c.steps / cells : 0.0},
+        {"grid_motion_share", c.step_s > 0.0 ? c.grid_motion_s / c.step_s : 0.0},
+        {"forces_share", c.step_s > 0.0 ? c.forces_s / c.step_s : 0.0},
+    };
+  }
+
+ private:
+  flow::Simulation sim_;
+};
+
+[[noreturn]] void refuse_database() {
+  throw std::invalid_argument(
+      "model.engine: 'database' builds a coefficient table, it is not a run in time (rollsim "
+      "database builds one)");
 }
 
 }  // namespace
 
-flow::Simulation start_simulation(const CaseSpec& spec,
-                                  const std::function<void(const flow::CycleRecord&)>& progress) {
-  std::optional<Array3<Cons>> steady_start;
-  if (!spec.steady.restart.empty()) {
-    steady_start = io::read_solution_hdf5(spec.steady.restart).U;
+std::unique_ptr<SteppedRun> start_run(
+    const CaseSpec& spec, const std::function<void(const flow::CycleRecord&)>& steady_progress) {
+  switch (spec.model.engine) {
+    case EngineKind::kLevel3: {
+      std::optional<Array3<Cons>> steady_start;
+      if (!spec.steady.restart.empty()) {
+        steady_start = io::read_solution_hdf5(spec.steady.restart).U;
+      }
+      return std::make_unique<Level3Run>(
+          flow::Simulation::start(spec, steady_start, steady_progress));
+    }
+    case EngineKind::kLevel2:
+    case EngineKind::kLevel2Hysteresis:
+      return std::make_unique<Level2Run>(spec);
+    case EngineKind::kDatabase:
+      refuse_database();
   }
-  return flow::Simulation::start(spec, steady_start, progress);
+  throw std::invalid_argument("model.engine: unknown engine");
 }
 
-LoopResult run_steps(flow::Simulation& sim,
+std::unique_ptr<SteppedRun> resume_run(const CaseSpec& spec, flow::SimulationState state) {
+  switch (spec.model.engine) {
+    case EngineKind::kLevel3:
+      return std::make_unique<Level3Run>(flow::Simulation::resume(spec, std::move(state)));
+    case EngineKind::kLevel2:
+    case EngineKind::kLevel2Hysteresis:
+      return std::make_unique<Level2Run>(spec, std::move(state));
+    case EngineKind::kDatabase:
+      refuse_database();
+  }
+  throw std::invalid_argument("model.engine: unknown engine");
+}
+
+LoopResult run_steps(SteppedRun& run,
                      io::CheckpointStore& store,
                      const io::CheckpointMeta& meta,
                      const std::string& dir,
@@ -47,11 +119,11 @@ LoopResult run_steps(flow::Simulation& sim,
   LoopResult result;
   const auto abandon = [&] { return hooks.abandon_requested && hooks.abandon_requested(); };
   const auto checkpoint = [&] {
-    if (checkpointed_step == sim.state().step || abandon()) return;
-    checkpointed_step = sim.state().step;
+    if (checkpointed_step == run.state().step || abandon()) return;
+    checkpointed_step = run.state().step;
     const auto start = std::chrono::steady_clock::now();
-    const std::string path = store.write(meta, sim.tau(), sim.state());
-    const CheckpointWritten written{path, sim.state().step, sim.tau(), seconds_since(start)};
+    const std::string path = store.write(meta, run.tau(), run.state());
+    const CheckpointWritten written{path, run.state().step, run.tau(), seconds_since(start)};
     result.checkpoint_s += written.seconds;
     ++result.checkpoints;
     if (hooks.checkpoint_written) hooks.checkpoint_written(written);
@@ -59,17 +131,17 @@ LoopResult run_steps(flow::Simulation& sim,
   const auto stop = [&] { return hooks.stop_requested && hooks.stop_requested(); };
 
   checkpoint();
-  const CaseSpec& spec = sim.spec();
+  const CaseSpec& spec = run.spec();
   const double dtau = spec.time.dtau;
-  while (!sim.finished() && !stop() && !abandon()) {
-    const flow::StepRecord& r = sim.physical_step();
+  while (!run.finished() && !stop() && !abandon()) {
+    const flow::StepRecord& r = run.physical_step();
     if (hooks.step_done) hooks.step_done(r);
     for (double s : spec.output.snapshot_tau) {
-      if (s > r.tau - 0.5 * dtau && s <= r.tau + 0.5 * dtau) write_snapshot(sim, dir);
+      if (s > r.tau - 0.5 * dtau && s <= r.tau + 0.5 * dtau) run.write_snapshot(dir);
     }
-    if (r.step % spec.output.checkpoint_every == 0 || sim.finished()) checkpoint();
+    if (r.step % spec.output.checkpoint_every == 0 || run.finished()) checkpoint();
   }
-  result.finished = sim.finished();
+  result.finished = run.finished();
   checkpoint();  // a stopped run continues from where it stopped
   return result;
 }

@@ -4,7 +4,11 @@
 // A refused submission shows the error path at the offending value; a tiny study submitted
 // through the page (double-clicked, queued once) runs while the page follows it live; the plots
 // hold every run's history; the run page shows its outcomes, checkpoints, attempts and the
-// surface C_p map. Screenshots go to SCRATCH, and to docs/ when ROLLSIM_SAVE_DOCS=1.
+// surface C_p map. A database study on the tiny grid builds an aerodynamic database: its run's
+// page plots the steady points as they come, the database's page its C_l(phi) sweeps, damping,
+// points and the static equilibria at a chosen deflection; a study of the level-2 engines over
+// that database reads as a comparison of engines. Screenshots go to SCRATCH, and to docs/ when
+// ROLLSIM_SAVE_DOCS=1.
 //
 // Usage: node web_e2e_test.mjs ROLLSIM_SERVER ROLLSIM_WORKER SCRATCH_DIR
 
@@ -58,6 +62,44 @@ function tinyStudy(points) {
 }
 const STEPS = 80;
 
+// Steady sweeps at phi -10, 0, 10 up and down at delta 0 and 5, then the damping runs: 12 points
+// and 13 items, about 4 s with one worker.
+const DATABASE_STUDY = {
+  name: 'web database',
+  description: 'The page end-to-end test: tiny sweeps.',
+  case: {
+    name: 'tiny database',
+    grid: { preset: 'tiny' },
+    steady: { max_cycles: 60, residual_drop: 3.0 },
+    time: { dtau: 0.5, inner_max_cycles: 4 },
+    model: { engine: 'database' },
+    database: {
+      phi_min_deg: -10, phi_max_deg: 10, phi_step_deg: 10, delta_deg: [0, 5],
+      damping_amplitude_deg: 4, damping_reduced_frequency: 0.4, damping_periods: 2,
+    },
+    output: { progress_every: 10 },
+  },
+};
+const DATABASE_POINTS = 12;
+
+// The two level-2 engines over database `id`, under tinyStudy's schedule: milliseconds a run.
+function enginesStudy(id) {
+  const tiny = tinyStudy([]).case;
+  return {
+    name: 'web models',
+    description: 'The page end-to-end test: level 2 with and without hysteresis.',
+    case: {
+      name: 'tiny models', grid: tiny.grid, time: { dtau: 0.5, tau_end: 40 },
+      schedule: tiny.schedule, model: { engine: 'level2', database: id },
+    },
+    method: {
+      type: 'list',
+      variables: [{ path: 'model.engine', values: ['level2', 'level2-hysteresis'] }],
+      list_of_points: [['level2'], ['level2-hysteresis']],
+    },
+  };
+}
+
 // rollsim-server on a port of its choosing, with short leases like the service tests.
 async function startServer(home) {
   const log = fs.createWriteStream(path.join(home, 'server.log'));
@@ -103,9 +145,19 @@ async function getJson(url) {
   return response.json();
 }
 
-function saveShot(buffer, name) {
+async function postStudy(url, study) {
+  const response = await fetch(`${url}/api/studies`, {
+    method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(study),
+  });
+  assert.equal(response.status, 202, `POST a study: ${await response.clone().text()}`);
+  return response.json();
+}
+
+// docs: false for a picture that is only worth a look in SCRATCH, or that docs/ holds from
+// elsewhere (the README's study page is the demo's, not this tiny one).
+function saveShot(buffer, name, { docs = true } = {}) {
   fs.writeFileSync(path.join(SCRATCH, name), buffer);
-  if (SAVE_DOCS) fs.writeFileSync(path.join(REPO, 'docs', name), buffer);
+  if (SAVE_DOCS && docs) fs.writeFileSync(path.join(REPO, 'docs', name), buffer);
 }
 
 test('the page over a real server', { timeout: 600_000 }, async (t) => {
@@ -203,7 +255,7 @@ test('the page over a real server', { timeout: 600_000 }, async (t) => {
     assert.match(legend, /vis4=2/);
     assert.match(legend, /vis4=1\.75/);
     await page.locator('table.outcomes tbody tr').first().waitFor();
-    saveShot(await page.screenshot({ fullPage: true }), 'web_study_page.png');
+    saveShot(await page.screenshot({ fullPage: true }), 'web_study_page.png', { docs: false });
   });
 
   await t.test('the run page: outcomes, checkpoints, attempts, equilibrium windows', async () => {
@@ -244,6 +296,103 @@ test('the page over a real server', { timeout: 600_000 }, async (t) => {
     const section = page.locator('.surface-section');
     await section.scrollIntoViewIfNeeded();
     saveShot(await section.screenshot(), 'web_surface_map.png');
+  });
+
+  let database = null;
+  await t.test('a database run\'s page plots its points as the worker reports them', async () => {
+    const study = await postStudy(server.url, DATABASE_STUDY);
+    const [run] = (await getJson(`${server.url}/api/studies/${study.id}/runs`)).items;
+    assert.equal(run.engine, 'database');
+    // Opened while the run is queued or running: its points arrive through the page's updates.
+    await page.goto(`${server.url}/#/runs/${run.id}`);
+    await page.locator('.points-section').waitFor();
+    await page.locator('.summary [data-state=succeeded]').waitFor();
+    await page.waitForFunction(({ id, n }) => {
+      const p = window.rollsimPoints;
+      const series = p && p.runId === id ? Object.values(p.series) : [];
+      return series.reduce((sum, s) => sum + s.phi.length, 0) === n;
+    }, { id: run.id, n: DATABASE_POINTS });
+    const { series } = await page.evaluate(() => window.rollsimPoints);
+    assert.deepEqual(Object.keys(series).sort(), ['down δ=0°', 'down δ=5°', 'up δ=0°', 'up δ=5°']);
+    for (const [label, s] of Object.entries(series)) {
+      assert.deepEqual(s.phi, [-10, 0, 10], `${label}: ascending in phi`);
+    }
+    assert.equal(await page.locator('table.points tbody tr').count(), DATABASE_POINTS);
+    assert.equal(await page.locator('.points-section .uplot').count(), 1);
+    assert.ok(!(await page.locator('[data-quantity=phi]').isVisible()), 'no roll history');
+    [database] = (await getJson(`${server.url}/api/databases`)).databases
+      .filter((d) => d.run_id === run.id);
+    assert.ok(database, 'the run registered its database');
+    await page.locator(`.points-section a[href="#/databases/${database.id}"]`).waitFor();
+    saveShot(await page.screenshot({ fullPage: true }), 'web_database_run_page.png',
+      { docs: false });
+  });
+
+  await t.test('the databases and a database\'s sweeps, damping and equilibria', async () => {
+    await page.click('nav a[href="#/databases"]');
+    const row = page.locator(`table.databases tr[data-key="${database.id}"]`);
+    await row.waitFor();
+    assert.equal(await row.locator(`a[href="#/runs/${database.run_id}"]`).count(), 1);
+    assert.match(await row.textContent(), /-10, 0, 10/);
+    await row.locator(`a[href="#/databases/${database.id}"]`).click();
+    await page.waitForFunction((id) => window.rollsimDatabase?.id === id
+      && window.rollsimDatabase.equilibria !== null, database.id);
+    const shown = await page.evaluate(() => window.rollsimDatabase);
+    for (const sweep of ['up', 'down']) {
+      assert.deepEqual(shown.cl[sweep].phi, [-10, 0, 10], `${sweep}: three points, ascending`);
+      assert.equal(shown.cl[sweep].cl.length, 3);
+    }
+    const clPlot = page.locator('[data-quantity=Cl] .uplot');
+    assert.equal(await clPlot.locator('.u-legend .u-series').count(), 3, 'phi, up and down');
+    assert.match(await clPlot.textContent(), /up sweep.*down sweep/s);
+    assert.equal(await page.locator('table.points tbody tr').count(), DATABASE_POINTS);
+    assert.match(await page.locator('.summary').nth(1).textContent(), /C_lp from the free decay/);
+
+    // The equilibria follow the deflection typed in, as the API computes them.
+    const check = async (delta) => {
+      const expected = await getJson(
+        `${server.url}/api/databases/${database.id}/equilibria?delta_deg=${delta}`);
+      const got = await page.$$eval('table.equilibria tbody tr',
+        (trs) => trs.map((tr) => [...tr.cells].map((td) => td.textContent)));
+      assert.equal(got.length, expected.equilibria.length, `δ ${delta}: ${JSON.stringify(got)}`);
+      expected.equilibria.forEach((e, n) => {
+        assert.equal(got[n][0], e.branch);
+        assert.ok(Math.abs(Number(got[n][1]) - e.phi_deg) < 0.006, `${got[n][1]} ~ ${e.phi_deg}`);
+        assert.equal(got[n][3], e.stable ? 'yes' : 'no');
+      });
+      return expected;
+    };
+    assert.equal((await check(0)).delta_deg, 0);
+    await page.fill('#equilibria-delta', '1');
+    await page.press('#equilibria-delta', 'Enter');
+    await page.waitForFunction(() => window.rollsimDatabase.equilibria.delta_deg === 1);
+    const moved = await check(1);
+    assert.ok(moved.equilibria.some((e) => e.phi_deg > 1), 'δ = 1° trims the wing off 0');
+    await page.locator('#equilibria-delta').blur();  // no focus ring in the picture
+    saveShot(await page.screenshot({ fullPage: true }), 'web_database_page.png');
+  });
+
+  await t.test('a study of two engines over the database', async () => {
+    const study = await postStudy(server.url, enginesStudy(database.id));
+    await page.goto(`${server.url}/#/studies/${study.id}`);
+    await page.waitForFunction(() => [...document.querySelectorAll('table.runs [data-state]')]
+      .map((s) => s.dataset.state).join() === 'succeeded,succeeded');
+    const headers = await page.locator('table.runs thead th').allTextContents();
+    assert.equal(headers.filter((h) => /engine/i.test(h)).join(), 'Engine', `${headers}`);
+    const engines = await page.locator('table.runs tbody td:nth-child(2)').allTextContents();
+    assert.deepEqual(engines, ['level2', 'level2-hysteresis']);
+    assert.match(await page.locator('.summary').textContent(), /level2, level2-hysteresis/);
+    await page.waitForFunction(({ id, steps }) => {
+      const p = window.rollsimPlots;
+      const series = p && p.studyId === id ? Object.values(p.series) : [];
+      return series.length === 2 && series.every((s) => s.tau.length === steps + 1);
+    }, { id: study.id, steps: STEPS });
+    const labels = await page.locator('[data-quantity=phi] .u-legend .u-label').allTextContents();
+    assert.equal(labels.length, 3, `τ and two runs: ${labels}`);
+    assert.match(labels[1], /^#\d+ engine=level2$/);
+    assert.match(labels[2], /^#\d+ engine=level2-hysteresis$/);
+    saveShot(await page.screenshot({ fullPage: true }), 'web_engines_study_page.png',
+      { docs: false });
   });
 
   await t.test('a narrow window stacks the plots', async () => {

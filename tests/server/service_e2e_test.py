@@ -247,7 +247,9 @@ def test_study_lifecycle(home):
         spec = server.get("/api/openapi.json")
         check(spec["openapi"].startswith("3.1"), "OpenAPI 3.1")
         for path, operations in spec["paths"].items():
-            if "get" not in operations or path == "/api/events/stream":
+            # The database routes have no database here: service_models_test.py asks them.
+            if ("get" not in operations or path == "/api/events/stream" or
+                    path.startswith("/api/databases/")):
                 continue
             concrete = path.replace("{id}", "1").replace("{step}", "60")
             status, _, _ = server.request("GET", concrete)
@@ -464,9 +466,9 @@ def test_remote_worker(home):
         server.stop()
 
 
-def main():
-    tests = {"study_lifecycle": test_study_lifecycle, "worker_killed": test_worker_killed,
-             "server_killed": test_server_killed, "remote_worker": test_remote_worker}
+def run_scenarios(tests):
+    """Runs the scenarios named on the command line (all without names), each in a fresh
+    directory under SCRATCH; a failure prints the tails of the scenario's logs. Exits."""
     failed = []
     for name, test in tests.items():
         if SELECTED and name not in SELECTED:
@@ -487,4 +489,5 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    run_scenarios({"study_lifecycle": test_study_lifecycle, "worker_killed": test_worker_killed,
+                   "server_killed": test_server_killed, "remote_worker": test_remote_worker})

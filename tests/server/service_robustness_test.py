@@ -11,7 +11,6 @@ Usage: service_robustness_test.py ROLLSIM_SERVER ROLLSIM_WORKER ROLLSIM SCRATCH_
 import concurrent.futures
 import json
 import os
-import shutil
 import signal
 import sys
 import time
@@ -97,8 +96,11 @@ def test_bad_inputs(home):
              "method.variables[0].path"),
             ("unknown method type", "POST", "/api/studies",
              study(set_at(["method", "type"], "random")), auth, 422, "method.type"),
-            ("unknown engine", "POST", "/api/studies", study(set_at(["engine"], "level9")), auth,
-             422, "engine"),
+            ("unknown engine", "POST", "/api/studies",
+             study(set_at(["case", "model", "engine"], "level9")), auth, 422, "case.model.engine"),
+            ("database not stored", "POST", "/api/studies",
+             study(set_at(["case", "model"], {"engine": "level2", "database": 77})), auth, 422,
+             "case.model.database"),
             ("empty design", "POST", "/api/studies",
              study(set_at(["method", "list_of_points"], [])), auth, 422,
              "method.list_of_points"),
@@ -232,28 +234,6 @@ def test_concurrency(home):
         server.stop()
 
 
-def main():
-    tests = {"bad_inputs": test_bad_inputs, "corrupt_checkpoint": test_corrupt_checkpoint,
-             "concurrency": test_concurrency}
-    selected = sys.argv[5:]
-    failed = []
-    for name, test in tests.items():
-        if selected and name not in selected:
-            continue
-        home = os.path.join(e2e.SCRATCH, name)
-        shutil.rmtree(home, ignore_errors=True)
-        start = time.time()
-        try:
-            test(home)
-            print(f"ok    {name} ({time.time() - start:.1f} s)")
-        except e2e.Failure as e:
-            failed.append(name)
-            print(f"FAIL  {name}: {e}")
-            log = os.path.join(home, "server.log")
-            if os.path.exists(log):
-                print(open(log).read()[-3000:])
-    sys.exit(1 if failed else 0)
-
-
 if __name__ == "__main__":
-    main()
+    e2e.run_scenarios({"bad_inputs": test_bad_inputs, "corrupt_checkpoint": test_corrupt_checkpoint,
+                       "concurrency": test_concurrency})

@@ -77,12 +77,12 @@ flow::StepRecord row(int step) {
 TEST_F(Store, MigrationsAreRecordedAndApplyOnce) {
   Statement v(db_, "PRAGMA user_version");
   ASSERT_TRUE(v.step());
-  EXPECT_EQ(v.int64(0), 1);
+  EXPECT_EQ(v.int64(0), 2);
   v.reset();
-  EXPECT_EQ(migrate(db_), 1);  // a second start changes nothing
+  EXPECT_EQ(migrate(db_), 2);  // a second start changes nothing
   Statement strict(db_, "SELECT count(*) FROM pragma_table_list WHERE strict = 1");
   ASSERT_TRUE(strict.step());
-  EXPECT_GE(strict.int64(0), 7) << "every table is STRICT";
+  EXPECT_GE(strict.int64(0), 9) << "every table is STRICT";
   db_.exec("PRAGMA user_version = 99");
   EXPECT_THROW(migrate(db_), std::runtime_error) << "a newer database is refused";
 }

@@ -97,6 +97,71 @@ TEST(StudyExpander, WithoutMethodIsOneRunOfTheResolvedBaseCase) {
   EXPECT_EQ(study.runs[0].parameters, json::object());
   EXPECT_EQ(study.runs[0].case_json, to_json(parse_case(document["case"])));
   EXPECT_EQ(study.runs[0].case_json["numerics"]["dissipation"]["vis4"], 2.0) << "a default";
+  EXPECT_EQ(study.runs[0].engine, "level3");
+  EXPECT_EQ(study.runs[0].steps_total, 800) << "tau 400 in steps of 0.5";
+}
+
+// A three-point table, as a database's table.json holds it; `shift` tells two apart.
+json table_json(double shift) {
+  return {{"alpha_deg", 17.0},
+          {"mach", 0.5},
+          {"phi_deg", {-10.0, 0.0, 10.0}},
+          {"up", {{"cl", {0.01 + shift, 0.0, -0.01}}, {"cl_delta", {0.05, 0.06, 0.05}}}},
+          {"down", {{"cl", {0.01, 0.0, -0.01 - shift}}, {"cl_delta", {0.05, 0.06, 0.05}}}},
+          {"clp", -0.2}};
+}
+
+// Databases 3 and 4 exist.
+std::optional<json> stored_tables(int id) {
+  if (id == 3) return table_json(0.0);
+  if (id == 4) return table_json(0.005);
+  return std::nullopt;
+}
+
+TEST(StudyExpander, ResolvesANamedDatabaseIntoEachRunsTable) {
+  const json document = R"({"name": "models", "case": {"grid": {"preset": "coarse"},
+      "model": {"engine": "level2", "database": 3}},
+      "method": {"type": "list", "variables": [{"path": "model.database", "values": [3, 4]},
+                                               {"path": "model.engine",
+                                                "values": ["level2", "level2-hysteresis"]}],
+                 "list_of_points": [[3, "level2"], [4, "level2-hysteresis"]]}})"_json;
+  const Study study = expand_study(document, stored_tables);
+  ASSERT_EQ(study.runs.size(), 2u);
+  EXPECT_EQ(study.runs[0].case_json["model"]["table"], table_json(0.0));
+  EXPECT_EQ(study.runs[1].case_json["model"]["table"], table_json(0.005)) << "the point's own";
+  EXPECT_EQ(study.runs[0].engine, "level2");
+  EXPECT_EQ(study.runs[1].engine, "level2-hysteresis");
+  EXPECT_EQ(study.engine, "level2, level2-hysteresis");
+  EXPECT_NE(study.runs[0].fingerprint, study.runs[1].fingerprint);
+}
+
+TEST(StudyExpander, RefusesADatabaseThatIsNotStoredOrATableThatIsNotItsOwn) {
+  json document = R"({"name": "models", "case": {"model": {"engine": "level2",
+      "database": 9}}})"_json;
+  EXPECT_TRUE(refused_at(document, "case.model.database", "9 is not a stored database"));
+  document["case"]["model"]["database"] = 3;
+  EXPECT_EQ(expand_study(document, stored_tables).runs.size(), 1u);
+  EXPECT_TRUE(refused_at(document, "case.model.database")) << "no store to look in";
+  document["case"]["model"]["table"] = table_json(0.005);
+  try {
+    expand_study(document, stored_tables);
+    ADD_FAILURE() << "a table other than database 3's was accepted";
+  } catch (const StudyError& e) {
+    EXPECT_EQ(e.problems()[0].path, "case.model.table") << e.what();
+  }
+  document["case"]["model"].erase("database");
+  EXPECT_EQ(expand_study(document).runs[0].case_json["model"]["table"], table_json(0.005))
+      << "a table given without a database runs as given";
+}
+
+TEST(StudyExpander, CountsADatabaseRunInItems) {
+  const json document = R"({"name": "db", "case": {"grid": {"preset": "tiny"},
+      "model": {"engine": "database"},
+      "database": {"phi_min_deg": -10, "phi_max_deg": 10, "phi_step_deg": 10,
+                   "delta_deg": [0, 5]}}})"_json;
+  const Study study = expand_study(document);
+  EXPECT_EQ(study.runs[0].engine, "database");
+  EXPECT_EQ(study.runs[0].steps_total, 3 * 2 * 2 + 1) << "points of both sweeps, then damping";
 }
 
 TEST(StudyExpander, ListRunsItsPointsInOrder) {
@@ -332,7 +397,7 @@ TEST(StudyExpander, RefusesUnknownKeysEverywhere) {
   json document = with_method(kVis4List);
   EXPECT_TRUE(refused_at(with(document, "/bogus", 1),
                          "bogus",
-                         "unknown key (known: name, description, engine, case, method)"));
+                         "unknown key (known: name, description, case, method)"));
   EXPECT_TRUE(refused_at(with(document, "/method/partitions", {1}),
                          "method.partitions",
                          "unknown key (known: type, variables, list_of_points)"));
@@ -350,7 +415,6 @@ TEST(StudyExpander, RefusesWrongTypes) {
   EXPECT_TRUE(refused_at(with(document, "/name", 7), "name", "expected a non-empty string"));
   EXPECT_TRUE(refused_at(with(document, "/name", ""), "name", "expected a non-empty string"));
   EXPECT_TRUE(refused_at(with(document, "/description", 1), "description", "expected a string"));
-  EXPECT_TRUE(refused_at(with(document, "/engine", 3), "engine", "expected a string"));
   EXPECT_TRUE(refused_at(with(document, "/case", 3), "case", "expected an object, got 3"));
   EXPECT_TRUE(refused_at(with(document, "/method", "list"), "method", "expected an object"));
   EXPECT_TRUE(refused_at(with(document, "/method/type", 1), "method.type", "expected a string"));
@@ -385,8 +449,9 @@ TEST(StudyExpander, RefusesMissingRequiredKeys) {
   EXPECT_TRUE(refused_at(with(document, "/method/type", "grid"),
                          "method.type",
                          "'grid' is not one of list, multidim, centered, vector"));
-  EXPECT_TRUE(
-      refused_at(with(document, "/engine", "level2"), "engine", "'level2' is not one of level3"));
+  EXPECT_TRUE(refused_at(with(document, "/case/model", {{"engine", "level9"}}),
+                         "case.model.engine",
+                         "'level9' is not one of level3, level2, level2-hysteresis, database"));
   const json multidim = with_method(
       R"({"type": "multidim", "variables": [{"path": "flow.mach"}], "partitions": [1]})"_json);
   EXPECT_TRUE(refused_at(multidim, "method.variables[0].lower_bound", "required key is missing"));
@@ -560,12 +625,12 @@ TEST(StudyExpander, RefusesRunningOneCaseTwice) {
 
 TEST(StudyExpander, CollectsEveryProblem) {
   json document = with_method(kVis4List);
-  document["engine"] = "level2";
+  document["case"]["model"] = {{"engine", "level9"}};
   document["bogus"] = true;
   document["method"]["variables"][0]["path"] = "numerics.vis4";
   const std::vector<FieldProblem> problems = problems_of(document);
   EXPECT_EQ(problems.size(), 3u) << listed(problems);
-  EXPECT_TRUE(refused_at(document, "engine"));
+  EXPECT_TRUE(refused_at(document, "case.model.engine"));
   EXPECT_TRUE(refused_at(document, "bogus"));
   EXPECT_TRUE(refused_at(document, "method.variables[0].path"));
 
@@ -633,7 +698,10 @@ TEST(StudyFiles, EveryStudyFileExpands) {
       const Study study = expand_study_text(read_text(entry.path()));
       EXPECT_EQ(study.name, stem);
       EXPECT_FALSE(study.description.empty());
-      EXPECT_EQ(study.engine, "level3");
+      EXPECT_EQ(study.engine,
+                stem.starts_with("database")           ? "database"
+                : stem.starts_with("model-comparison") ? "level3, level2, level2-hysteresis"
+                                                       : "level3");
       EXPECT_FALSE(study.runs.empty());
       const std::string preset = stem.ends_with("-coarse") ? "coarse"
                                  : stem == "demo"          ? "medium"
@@ -654,6 +722,8 @@ TEST(StudyFiles, EveryStudyFileExpands) {
                                           "bump-sensitivity-coarse",
                                           "scheme-comparison",
                                           "scheme-comparison-coarse",
+                                          "database-coarse",
+                                          "model-comparison-coarse",
                                           "demo"};
   EXPECT_EQ(stems, expected);
 }
@@ -680,6 +750,13 @@ TEST(StudyFiles, StudiesVaryWhatTheirNamesSay) {
   EXPECT_EQ(study_file("paper-baseline").runs[0].case_json, to_json(parse_case(paper)));
   const Study demo = study_file("demo");
   EXPECT_EQ(values_at(demo, "numerics.dissipation.vis4"), (std::vector<json>{2.0, 1.75}));
+  // The model comparison's level-3 run is the coarse baseline; its table is the database's.
+  const Study models = study_file("model-comparison-coarse");
+  EXPECT_EQ(values_at(models, "model.engine"),
+            (std::vector<json>{"level3", "level2", "level2-hysteresis"}));
+  EXPECT_EQ(models.runs[0].fingerprint, study_file("paper-baseline-coarse").runs[0].fingerprint);
+  const Study database = study_file("database-coarse");
+  EXPECT_EQ(database.runs[0].steps_total, 17 * 3 * 2 + 1);
 }
 
 // study.schema.json against the reader. The reader's key and name lists are read from its own
@@ -805,18 +882,6 @@ TEST_F(StudySchema, HasTheReadersTopLevelKeys) {
     }
   }
   EXPECT_TRUE(required.contains("name") && required.contains("case"));
-}
-
-TEST_F(StudySchema, HasTheReadersEngines) {
-  const json& engine = schema_["properties"]["engine"];
-  const std::set<std::string> schema_engines = strings(engine["enum"]);
-  const json document = valid_study("list");
-  EXPECT_EQ(schema_engines,
-            listed_names(with(document, "/engine", "none"), "engine", "is not one of ", ""));
-  for (const std::string& name : schema_engines) {
-    EXPECT_EQ(expand_study(with(document, "/engine", name)).engine, name);
-  }
-  EXPECT_EQ(expand_study(document).engine, engine["default"].get<std::string>());
 }
 
 TEST_F(StudySchema, HasTheReadersMethodTypes) {

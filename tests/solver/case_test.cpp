@@ -57,6 +57,19 @@ CaseSpec custom_case() {
   return spec;
 }
 
+// A level-2 case: the memoryless model on a three-point table.
+CaseSpec level2_case() {
+  CaseSpec spec;
+  spec.model.engine = EngineKind::kLevel2;
+  spec.model.table = dynamics::AeroTable{17.0,
+                                         0.5,
+                                         {-10.0, 0.0, 10.0},
+                                         {{0.01, 0.0, -0.01}, {0.05, 0.06, 0.05}},
+                                         {{0.02, 0.0, -0.02}, {0.05, 0.06, 0.05}},
+                                         -0.2};
+  return spec;
+}
+
 TEST(Case, DefaultsAreTheTestcase) {
   const CaseSpec c;
   EXPECT_EQ(c.grid.preset, "paper");
@@ -330,6 +343,48 @@ TEST(Case, DottedPathsReadAndReplaceValues) {
   EXPECT_TRUE(starts_with(parse_error(j), "numerics.dissipation.vis4: "));
 }
 
+TEST(CaseModel, Level2CaseRoundTripsWithItsTable) {
+  const CaseSpec spec = level2_case();
+  const json j = to_json(spec);
+  EXPECT_EQ(j["model"]["engine"], "level2");
+  EXPECT_EQ(j["model"]["table"]["up"]["cl"], json({0.01, 0.0, -0.01}));
+  EXPECT_EQ(parse_case(j), spec);
+  EXPECT_NE(case_fingerprint(spec), case_fingerprint(CaseSpec{}));
+}
+
+TEST(CaseModel, RefusesALevel2CaseWithoutItsTableOrAtAnotherFlow) {
+  json j = to_json(level2_case());
+  j["model"]["table"] = nullptr;
+  EXPECT_TRUE(starts_with(parse_error(j), "model.table: the level-2 engines need a table"));
+  j = to_json(level2_case());
+  j["flow"]["alpha_deg"] = 20.0;
+  EXPECT_EQ(parse_error(j), "model.table.alpha_deg: 17 is not flow.alpha_deg 20");
+  j = to_json(level2_case());
+  j["model"]["table"]["down"]["cl_delta"] = json({0.05});
+  EXPECT_TRUE(starts_with(parse_error(j), "model.table.down.cl_delta: "));
+  j = to_json(level2_case());
+  j["model"]["table"]["phi_deg"] = json({-10.0, 10.0, 0.0});
+  EXPECT_TRUE(starts_with(parse_error(j), "model.table.phi_deg: "));
+  j = to_json(level2_case());
+  j["model"]["table"]["extra"] = 1;
+  EXPECT_TRUE(starts_with(parse_error(j), "model.table.extra: unknown key"));
+}
+
+TEST(CaseModel, RefusesADatabaseSweepThatCannotBeBuilt) {
+  const json base = to_json(CaseSpec{});
+  json j = base;
+  j["database"]["delta_deg"] = json({-5.0, 5.0});
+  EXPECT_EQ(parse_error(j), "database.delta_deg: must include 0 (the table's C_l is at delta = 0)");
+  j["database"]["delta_deg"] = json({0.0, 5.0, 5.0});
+  EXPECT_EQ(parse_error(j), "database.delta_deg[2]: 5 is listed twice");
+  j = base;
+  j["database"]["phi_step_deg"] = 3.0;
+  EXPECT_TRUE(starts_with(parse_error(j), "database.phi_step_deg: 3 does not divide"));
+  j = base;
+  j["database"]["phi_max_deg"] = -40.0;
+  EXPECT_EQ(parse_error(j), "database.phi_max_deg: -40 is not above phi_min_deg -40");
+}
+
 // case.schema.json, walked alongside the parser. A node with "properties" is an object; an array
 // whose items have properties is walked into its element [0]; every other node is a leaf.
 struct SchemaNode {
@@ -440,7 +495,10 @@ TEST_F(CaseSchema, HasTheParsersEnums) {
     const json base = base_for(node.pointer);
     for (const json& value : node.schema["enum"]) {
       // schedule.preset custom is the one value that needs more: its segments.
-      const json valid = value == "custom" ? to_json(custom_case()) : base;
+      // and the level-2 engines, their table.
+      const json valid = value == "custom"                                ? to_json(custom_case())
+                         : value.get<std::string>().starts_with("level2") ? to_json(level2_case())
+                                                                          : base;
       EXPECT_EQ(parse_error(with(valid, node.pointer, value)), "") << node.path << " = " << value;
     }
     EXPECT_TRUE(starts_with(parse_error(with(base, node.pointer, "no-such-value")),
@@ -495,9 +553,13 @@ TEST_F(CaseSchema, HasTheParsersRanges) {
     } else if (node.schema.contains("items")) {
       elements = {node.schema["items"]};
     }
-    if (elements.empty()) continue;
+    if (elements.empty() || !elements[0].contains("minimum")) continue;
     json array = json::array();
     for (const json& element : elements) array.push_back(element.at("minimum"));
+    // A list's other elements are its defaults (database.delta_deg must keep its 0).
+    if (node.schema.contains("items")) {
+      for (const json& element : node.schema["default"]) array.push_back(element);
+    }
     const json base = with(base_for(node.pointer), node.pointer, array);
     for (std::size_t n = 0; n < elements.size(); ++n) {
       expect_bounds(base,
