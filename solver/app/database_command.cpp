@@ -20,6 +20,7 @@
 
 #include "app/case_file.hpp"
 #include "case/case_json.hpp"
+#include "dynamics/level2.hpp"
 #include "flow/aero_database.hpp"
 #include "io/aero_database_hdf5.hpp"
 #include "io/atomic_file.hpp"
@@ -91,6 +92,11 @@ std::string optional_number(const std::optional<double>& x) { return x ? number(
 
 nlohmann::json optional_json(const std::optional<double>& x) {
   return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
+}
+
+// JSON has no infinity: an open loop end or the slope of a jump is null.
+nlohmann::json finite_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
 // Shortest round-trip numbers; an empty field: no breakdown over the wing.
@@ -264,6 +270,45 @@ int run_database(const DatabaseOptions& o) {
   write_points_csv(o.out + "/points.csv", db.points);
   write_text(o.out + "/table.json", to_json(table).dump(2));
 
+  // What the table says, before anyone flies it: where the sweeps differ, and where the wing
+  // can rest at each deflection of the database.
+  const double tolerance = spec.model.hysteresis_tolerance;
+  nlohmann::json loops = nlohmann::json::array();
+  for (const dynamics::HysteresisLoop& loop : dynamics::hysteresis_loops(table, tolerance)) {
+    std::printf("database: hysteresis loop from phi %g to %g deg, |C_l up - down| up to %.3e\n",
+                loop.phi_low_deg,
+                loop.phi_high_deg,
+                loop.max_cl_difference);
+    loops.push_back({{"phi_low_deg", finite_or_null(loop.phi_low_deg)},
+                     {"phi_high_deg", finite_or_null(loop.phi_high_deg)},
+                     {"max_cl_difference", loop.max_cl_difference}});
+  }
+  if (loops.empty()) {
+    std::printf("database: no hysteresis: the sweeps agree to %g in C_l\n", tolerance);
+  }
+  nlohmann::json equilibria = nlohmann::json::object();
+  for (double delta : db.delta_deg) {
+    nlohmann::json at_delta = nlohmann::json::array();
+    for (const dynamics::StaticEquilibrium& e :
+         dynamics::static_equilibria(table, delta, tolerance)) {
+      const std::string branch(dynamics::branch_name(e.branch));
+      std::printf(
+          "database: delta %+g deg: %-7s equilibrium at phi %+7.2f deg, dC_l/dphi %+.4f, %s%s\n",
+          delta,
+          branch.c_str(),
+          e.phi_deg,
+          e.slope_per_rad,
+          e.stable ? "stable" : "unstable",
+          e.branch_only ? ", on this branch only" : "");
+      at_delta.push_back({{"branch", branch},
+                          {"phi_deg", e.phi_deg},
+                          {"slope_per_rad", finite_or_null(e.slope_per_rad)},
+                          {"stable", e.stable},
+                          {"branch_only", e.branch_only}});
+    }
+    equilibria[number(delta)] = at_delta;
+  }
+
   const flow::RollDamping& damping = *db.damping;
   const nlohmann::json result = {
       {"case", spec.name},
@@ -278,6 +323,8 @@ int run_database(const DatabaseOptions& o) {
       {"phi_deg", table.phi_deg},
       {"cl_up", table.up.cl},
       {"cl_down", table.down.cl},
+      {"hysteresis", loops},
+      {"equilibria", equilibria},
       {"threads", omp_get_max_threads()},
       {"wall_s", clock.seconds()},
       {"out", o.out},

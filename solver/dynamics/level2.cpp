@@ -68,7 +68,8 @@ double slope(const Point& a, const Point& b) {
 
 std::vector<Point> branch_points(const AeroTable& table,
                                  EquilibriumBranch branch,
-                                 double delta_rad) {
+                                 double delta_rad,
+                                 const std::vector<HysteresisLoop>& loops) {
   const auto value = [&](const TableBranch& sweep, double phi_deg) {
     const TableValue v = interpolate(table.phi_deg, sweep, phi_deg);
     return v.cl + v.cl_delta * delta_rad;
@@ -79,11 +80,14 @@ std::vector<Point> branch_points(const AeroTable& table,
     for (double phi : table.phi_deg) points.push_back({phi, value(sweep, phi)});
     return points;
   }
-  // Outward: down below phi = 0, up from 0 on.
+  // Outward: down below phi = 0, up from 0 on. It jumps at 0 only where the sweeps differ
+  // there (0 inside a loop); differences below the tolerance would make spurious zeros.
+  const bool jumps = std::any_of(
+      loops.begin(), loops.end(), [](const auto& loop) { return strictly_inside(loop, 0.0); });
   for (double phi : table.phi_deg) {
     if (phi < 0.0) points.push_back({phi, value(table.down, phi)});
   }
-  if (table.phi_deg.front() < 0.0 && table.phi_deg.back() >= 0.0) {
+  if (jumps && table.phi_deg.front() < 0.0 && table.phi_deg.back() >= 0.0) {
     points.push_back({0.0, value(table.down, 0.0)});
   }
   if (table.phi_deg.front() <= 0.0 && table.phi_deg.back() >= 0.0) {
@@ -279,7 +283,8 @@ std::vector<StaticEquilibrium> static_equilibria(const AeroTable& table,
   std::vector<StaticEquilibrium> equilibria;
   for (EquilibriumBranch branch :
        {EquilibriumBranch::kUp, EquilibriumBranch::kDown, EquilibriumBranch::kOutward}) {
-    append_zeros(branch_points(table, branch, delta_deg * kRadPerDeg), branch, loops, equilibria);
+    append_zeros(
+        branch_points(table, branch, delta_deg * kRadPerDeg, loops), branch, loops, equilibria);
   }
   return equilibria;
 }

@@ -126,7 +126,7 @@ struct StaticEquilibrium {
 //    one zero at the stretch's midpoint, with the slope of the secant between its neighbouring
 //    points (its own end at an end of the table): a stretch that the function crosses is stable
 //    or unstable, one that it only touches has slope 0 and is not stable.
-//  - The outward branch jumps at phi = 0 where up and down differ there; a sign change across
+//  - The outward branch jumps at phi = 0 when 0 lies inside a hysteresis loop; a sign change across
 //    the jump is a zero at 0 with slope -inf (stable) or +inf.
 // Loops (for branch_only) are those of hysteresis_loops(table, tolerance).
 std::vector<StaticEquilibrium> static_equilibria(const AeroTable& table,

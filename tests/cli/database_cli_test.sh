@@ -25,8 +25,12 @@ grep -q "^item  13/13  damping" "$dir/stdout" || fail "no damping line"
 tail -n 1 "$dir/stdout" | python3 -c '
 import json, math, sys
 r = json.loads(sys.stdin.read())
-for key in ["points", "clp", "clp_free_decay", "wall_s", "phi_deg", "cl_up", "cl_down"]:
+for key in ["points", "clp", "clp_free_decay", "wall_s", "phi_deg", "cl_up", "cl_down",
+            "hysteresis", "equilibria"]:
     assert key in r, "missing key " + key
+# Between -5 and 5 deg the restoring C_l crosses 0 at delta 0: one stable zero per branch.
+zero = [e for e in r["equilibria"]["0"] if e["branch"] == "outward"]
+assert len(zero) == 1 and zero[0]["stable"] and abs(zero[0]["phi_deg"]) < 1, r["equilibria"]
 assert r["points"] == 12, r["points"]
 assert r["phi_deg"] == [-5, 5], r["phi_deg"]
 assert r["clp"] < 0.0, "no roll damping: %g" % r["clp"]

@@ -245,6 +245,25 @@ TEST(Level2Equilibria, OutwardJumpAtZeroIsAZero) {
   EXPECT_EQ(branch_name(EquilibriumBranch::kDown), "down");
 }
 
+TEST(Level2Equilibria, SweepsThatAgreeWithinTheToleranceMakeNoJumpAtZero) {
+  // A converged database's sweeps differ at phi = 0 by round-off only: one stable zero there on
+  // the outward branch, not a spurious unstable jump between two.
+  AeroTable t;
+  t.phi_deg = {-10.0, 0.0, 10.0};
+  t.up = {{0.01, 1e-9, -0.01}, std::vector<double>(3, 0.0)};
+  t.down = {{0.01, -1e-9, -0.01}, std::vector<double>(3, 0.0)};
+  std::vector<StaticEquilibrium> outward;
+  for (const StaticEquilibrium& e : static_equilibria(t, 0.0, 1e-4)) {
+    if (e.branch == EquilibriumBranch::kOutward) outward.push_back(e);
+  }
+  ASSERT_EQ(outward.size(), 1u);
+  EXPECT_TRUE(outward[0].stable);
+  EXPECT_NEAR(outward[0].phi_deg, 0.0, 1e-5);
+  // With a loop around 0 the jump is real and stays: outward has the down sweep's zero, the
+  // unstable jump and the up sweep's zero.
+  EXPECT_EQ(static_equilibria(t, 0.0, 1e-10).size(), 1u + 1u + 3u);
+}
+
 TEST(Level2Hysteresis, FindsTheTwoLoopsAndTheirBranchOnlyEquilibria) {
   const AeroTable table = hysteresis_table();
   const std::vector<HysteresisLoop> loops = hysteresis_loops(table, 1e-4);
