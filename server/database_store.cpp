@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "database_store.hpp"
 
-#include <cmath>
 #include <string>
 
 #include "case/case_json.hpp"
@@ -12,8 +11,6 @@ namespace rollsim::server {
 namespace {
 
 using nlohmann::json;
-
-json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 constexpr const char* kSummaryColumns =
     "d.id, d.run_id, r.study_id, d.alpha_deg, d.mach, d.table_json, d.damping_json, d.path, "
@@ -75,9 +72,7 @@ json hysteresis_json(const json& table, double tolerance) {
   json out = json::array();
   for (const dynamics::HysteresisLoop& loop :
        dynamics::hysteresis_loops(parse_table(table), tolerance)) {
-    out.push_back({{"phi_low_deg", finite_or_null(loop.phi_low_deg)},
-                   {"phi_high_deg", finite_or_null(loop.phi_high_deg)},
-                   {"max_cl_difference", loop.max_cl_difference}});
+    out.push_back(rollsim::to_json(loop));
   }
   return out;
 }
@@ -86,11 +81,7 @@ json equilibria_json(const json& table, double delta_deg, double tolerance) {
   json out = json::array();
   for (const dynamics::StaticEquilibrium& e :
        dynamics::static_equilibria(parse_table(table), delta_deg, tolerance)) {
-    out.push_back({{"branch", std::string(dynamics::branch_name(e.branch))},
-                   {"phi_deg", e.phi_deg},
-                   {"slope_per_rad", finite_or_null(e.slope_per_rad)},
-                   {"stable", e.stable},
-                   {"branch_only", e.branch_only}});
+    out.push_back(rollsim::to_json(e));
   }
   return out;
 }

@@ -355,6 +355,14 @@ bool ResultStore::complete(const Lease& lease, const std::vector<OutcomeRow>& ou
   Transaction t(db_);
   if (!lease_holds(db_, lease)) return false;
   insert_outcomes(lease.run_id, outcomes);
+  nlohmann::json summary = nlohmann::json::array();
+  for (const OutcomeRow& o : outcomes) summary.push_back(to_json(o));
+  mark_succeeded(lease, {{"outcomes", summary}});
+  t.commit();
+  return true;
+}
+
+void ResultStore::mark_succeeded(const Lease& lease, const nlohmann::json& event_data) {
   const double now = now_s();
   Statement s(db_,
               "UPDATE runs SET state = 'succeeded', lease_token = NULL, lease_expires = NULL, "
@@ -362,12 +370,7 @@ bool ResultStore::complete(const Lease& lease, const std::vector<OutcomeRow>& ou
   s.bind(1, now).bind(2, lease.run_id).run();
   Statement a(db_, "UPDATE attempts SET ended_at = ?, result = 'succeeded' WHERE lease_token = ?");
   a.bind(1, now).bind(2, lease.token).run();
-  nlohmann::json summary = nlohmann::json::array();
-  for (const OutcomeRow& o : outcomes) summary.push_back(to_json(o));
-  append_event(
-      db_, "run.succeeded", study_of_run(db_, lease.run_id), lease.run_id, {{"outcomes", summary}});
-  t.commit();
-  return true;
+  append_event(db_, "run.succeeded", study_of_run(db_, lease.run_id), lease.run_id, event_data);
 }
 
 std::optional<std::int64_t> ResultStore::complete_database(const Lease& lease,
@@ -390,18 +393,10 @@ std::optional<std::int64_t> ResultStore::complete_database(const Lease& lease,
   d.step();
   const std::int64_t id = d.int64(0);
   d.reset();
-  Statement s(db_,
-              "UPDATE runs SET state = 'succeeded', outcome = 'database', step = steps_total, "
-              "lease_token = NULL, "
-              "lease_expires = NULL, eta_s = 0, finished_at = ?1, updated_at = ?1 WHERE id = ?2");
-  s.bind(1, now).bind(2, lease.run_id).run();
-  Statement a(db_, "UPDATE attempts SET ended_at = ?, result = 'succeeded' WHERE lease_token = ?");
-  a.bind(1, now).bind(2, lease.token).run();
-  append_event(db_,
-               "run.succeeded",
-               study_of_run(db_, lease.run_id),
-               lease.run_id,
-               {{"database", id}, {"clp", database.damping->clp}});
+  // The last item, the damping, has no point to report the progress with.
+  Statement s(db_, "UPDATE runs SET outcome = 'database', step = steps_total WHERE id = ?");
+  s.bind(1, lease.run_id).run();
+  mark_succeeded(lease, {{"database", id}, {"clp", database.damping->clp}});
   t.commit();
   return id;
 }

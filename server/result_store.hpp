@@ -121,6 +121,8 @@ class ResultStore {
 
  private:
   void insert_outcomes(std::int64_t run_id, const std::vector<OutcomeRow>& outcomes);
+  // The run `succeeded`, its attempt ended, the event: inside the caller's transaction.
+  void mark_succeeded(const Lease& lease, const nlohmann::json& event_data);
   // report() inside the caller's transaction, the lease already checked.
   void apply_report(const Lease& lease, const ProgressReport& report, double lease_s);
 

@@ -94,11 +94,6 @@ nlohmann::json optional_json(const std::optional<double>& x) {
   return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
 }
 
-// JSON has no infinity: an open loop end or the slope of a jump is null.
-nlohmann::json finite_or_null(double x) {
-  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-}
-
 // Shortest round-trip numbers; an empty field: no breakdown over the wing.
 void write_points_csv(const std::string& path, const std::vector<flow::DatabasePoint>& points) {
   io::write_atomically(path, [&](const std::string& tmp) {
@@ -279,9 +274,7 @@ int run_database(const DatabaseOptions& o) {
                 loop.phi_low_deg,
                 loop.phi_high_deg,
                 loop.max_cl_difference);
-    loops.push_back({{"phi_low_deg", finite_or_null(loop.phi_low_deg)},
-                     {"phi_high_deg", finite_or_null(loop.phi_high_deg)},
-                     {"max_cl_difference", loop.max_cl_difference}});
+    loops.push_back(to_json(loop));
   }
   if (loops.empty()) {
     std::printf("database: no hysteresis: the sweeps agree to %g in C_l\n", tolerance);
@@ -300,11 +293,7 @@ int run_database(const DatabaseOptions& o) {
           e.slope_per_rad,
           e.stable ? "stable" : "unstable",
           e.branch_only ? ", on this branch only" : "");
-      at_delta.push_back({{"branch", branch},
-                          {"phi_deg", e.phi_deg},
-                          {"slope_per_rad", finite_or_null(e.slope_per_rad)},
-                          {"stable", e.stable},
-                          {"branch_only", e.branch_only}});
+      at_delta.push_back(to_json(e));
     }
     equilibria[number(delta)] = at_delta;
   }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <concepts>
 #include <cstdint>
 #include <optional>
@@ -397,6 +398,26 @@ CaseSpec parse_case_text(std::string_view text) {
 nlohmann::json to_json(const CaseSpec& spec) { return encode(spec); }
 
 nlohmann::json to_json(const dynamics::AeroTable& table) { return encode(table); }
+
+namespace {
+
+json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+}  // namespace
+
+nlohmann::json to_json(const dynamics::HysteresisLoop& loop) {
+  return {{"phi_low_deg", finite_or_null(loop.phi_low_deg)},
+          {"phi_high_deg", finite_or_null(loop.phi_high_deg)},
+          {"max_cl_difference", loop.max_cl_difference}};
+}
+
+nlohmann::json to_json(const dynamics::StaticEquilibrium& e) {
+  return {{"branch", std::string(dynamics::branch_name(e.branch))},
+          {"phi_deg", e.phi_deg},
+          {"slope_per_rad", finite_or_null(e.slope_per_rad)},
+          {"stable", e.stable},
+          {"branch_only", e.branch_only}};
+}
 
 dynamics::AeroTable parse_table(const nlohmann::json& j) {
   dynamics::AeroTable table;

@@ -9,6 +9,11 @@
 
 #include "case/case.hpp"
 
+namespace rollsim::dynamics {
+struct HysteresisLoop;
+struct StaticEquilibrium;
+}  // namespace rollsim::dynamics
+
 namespace rollsim {
 
 // Reads a case: missing keys take their defaults; an unknown key, a value of the wrong type
@@ -25,6 +30,11 @@ nlohmann::json to_json(const CaseSpec& spec);
 
 // The table as the case key model.table holds it (a database's table.json).
 nlohmann::json to_json(const dynamics::AeroTable& table);
+
+// What a table says (dynamics/level2.hpp), as rollsim database and the service report it. JSON
+// has no infinity: an open loop end and the slope of a jump are null.
+nlohmann::json to_json(const dynamics::HysteresisLoop& loop);
+nlohmann::json to_json(const dynamics::StaticEquilibrium& equilibrium);
 
 // A table as model.table holds it, checked as the case parser checks it (paths "model.table.*").
 dynamics::AeroTable parse_table(const nlohmann::json& j);
