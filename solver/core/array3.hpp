@@ -19,6 +19,7 @@ class Array3 {
   int nj() const { return nj_; }
   int nk() const { return nk_; }
   std::size_t size() const { return data_.size(); }
+  bool empty() const { return data_.empty(); }
 
   std::size_t index(int i, int j, int k) const {
     return static_cast<std::size_t>(i) +

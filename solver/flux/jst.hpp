@@ -58,6 +58,31 @@ inline Cons jst_central_flux(const Prim& w_left,
   return 0.5 * (euler_flux(w_left, area, grid_normal_speed, gas) +
                 euler_flux(w_right, area, grid_normal_speed, gas));
 }
+// The same from cell states held in both forms (u = to_cons(w)): rho E is taken from u. Written
+// component by component: assembling each side's flux as a vector and adding the two stalls on
+// store forwarding, and this is the innermost kernel of the solver.
+[[gnu::always_inline]] inline Cons jst_central_flux(const Cons& u_left,
+                                                    const Prim& w_left,
+                                                    const Cons& u_right,
+                                                    const Prim& w_right,
+                                                    const Vec3& area,
+                                                    double grid_normal_speed) {
+  const double V_l = w_left.u() * area[0] + w_left.v() * area[1] + w_left.w() * area[2];
+  const double V_r = w_right.u() * area[0] + w_right.v() * area[1] + w_right.w() * area[2];
+  const double mass_l = w_left.rho() * (V_l - grid_normal_speed);
+  const double mass_r = w_right.rho() * (V_r - grid_normal_speed);
+  const double p_l = w_left.p();
+  const double p_r = w_right.p();
+  Cons F;
+  F.q[0] = 0.5 * (mass_l + mass_r);
+  for (int d = 0; d < 3; ++d) {
+    F.q[1 + d] = 0.5 * ((mass_l * w_left[1 + d] + p_l * area[d]) +
+                        (mass_r * w_right[1 + d] + p_r * area[d]));
+  }
+  F.q[4] = 0.5 * ((u_left.rho_E() * (V_l - grid_normal_speed) + p_l * V_l) +
+                  (u_right.rho_E() * (V_r - grid_normal_speed) + p_r * V_r));
+  return F;
+}
 
 // nu_i = |p_{i+1} - 2 p_i + p_{i-1}| / (p_{i+1} + 2 p_i + p_{i-1}), in [0, 1) for p > 0;
 // zero for linear pressure, O(1) at a shock.
@@ -73,13 +98,13 @@ inline double jst_face_sensor(double nu_i, double nu_ip1) { return std::max(nu_i
 // with eps2 = kappa2 nu and eps4 = max(0, kappa4 - eps2): the background 4th difference
 // switches off where the shock term takes over. lambda is the scaled spectral radius of the
 // face (it carries the face area); nu is the face sensor.
-inline Cons jst_dissipation(const JstCoeffs& c,
-                            double lambda,
-                            double nu,
-                            const Cons& wm1,
-                            const Cons& w0,
-                            const Cons& wp1,
-                            const Cons& wp2) {
+[[gnu::always_inline]] inline Cons jst_dissipation(const JstCoeffs& c,
+                                                   double lambda,
+                                                   double nu,
+                                                   const Cons& wm1,
+                                                   const Cons& w0,
+                                                   const Cons& wp1,
+                                                   const Cons& wp2) {
   const double eps2 = c.kappa2 * nu;
   const double eps4 = std::max(0.0, c.kappa4 - eps2);
   // The third difference from first differences, (D+ + D-) - 2 D0: exactly zero for a uniform

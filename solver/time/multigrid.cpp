@@ -149,6 +149,7 @@ void Multigrid::restrict_to(int c) {
   flow::FlowLevel& C = levels_[c];
   const grid::Coarsening& plan = plans_[c - 1];
   full_residual(F, pseudo_time_.cfl);  // F.Q = R_f(U_f)
+  if (C.forcing.empty()) C.forcing = Array3<Cons>(C.block.ci(), C.block.cj(), C.block.ck(), Cons());
 #pragma omp parallel for
   for (int kc = 0; kc < C.block.ck(); ++kc) {
     for (int jc = 0; jc < C.block.cj(); ++jc) {
@@ -173,7 +174,7 @@ void Multigrid::restrict_to(int c) {
   }
   // The forcing is relative to the coarse residual without forcing.
   Array3<Cons> summed = std::move(C.forcing);
-  C.forcing = Array3<Cons>(C.block.ci(), C.block.cj(), C.block.ck(), Cons());
+  C.forcing = Array3<Cons>();
   full_residual(C, pseudo_time_.cfl);
   const std::size_t n = summed.size();
 #pragma omp parallel for

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "flow/residual.hpp"
+#include "flow/residual_sweep.hpp"
 
 namespace rollsim::time {
 namespace {
@@ -13,64 +14,32 @@ void refresh(flow::FlowLevel& L) {
   bc::update_primitives_and_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);
 }
 
-// Q <- Q - D + P, plus physical_rate V U + physical_source in dual time.
-void combine(flow::FlowLevel& L) {
-  const std::size_t n = L.Q.size();
-  Cons* q = L.Q.data();
-  const Cons* d = L.D.data();
-  const Cons* p = L.forcing.data();
-#pragma omp parallel for
-  for (std::size_t c = 0; c < n; ++c) q[c].q += p[c].q - d[c].q;
-  if (L.physical_rate == 0.0) return;
-  const bool source = L.physical_source.size() == n;
-#pragma omp parallel for
-  for (int k = 0; k < L.block.ck(); ++k) {
-    for (int j = 0; j < L.block.cj(); ++j) {
-      for (int i = 0; i < L.block.ci(); ++i) {
-        Vec5& r = L.Q(i, j, k).q;
-        r += (L.physical_rate * L.block.metrics.volume(i, j, k)) * L.U(i, j, k).q;
-        if (source) r += L.physical_source(i, j, k).q;
-      }
-    }
+// R* = Q - D + P + physical_rate V U + physical_source of cell (i, j, k), from Q - D.
+Vec5 unsteady_residual(const flow::FlowLevel& L, int i, int j, int k, const Vec5& q_minus_d) {
+  Vec5 r = q_minus_d;
+  if (!L.forcing.empty()) r += L.forcing(i, j, k).q;
+  if (L.physical_rate != 0.0) {
+    r += (L.physical_rate * L.block.metrics.volume(i, j, k)) * L.U(i, j, k).q;
+    if (!L.physical_source.empty()) r += L.physical_source(i, j, k).q;
   }
+  return r;
 }
 
-void scale(Array3<Cons>& a, double s) {
-  const std::size_t n = a.size();
-  Cons* p = a.data();
-#pragma omp parallel for
-  for (std::size_t c = 0; c < n; ++c) p[c].q *= s;
+// sqrt(sum over cells of (R_rho / V)^2 / cells) from the sums of each k plane, added in order.
+double rms_of_planes(const flow::FlowLevel& L, const std::vector<double>& plane_sums) {
+  double sum = 0.0;
+  for (double s : plane_sums) sum += s;
+  return std::sqrt(sum / (static_cast<double>(L.block.ci()) * L.block.cj() * L.block.ck()));
 }
 
 }  // namespace
 
-double rms_density_residual(const flow::FlowLevel& L) {
-  const int ni = L.Q.ni();
-  const int nj = L.Q.nj();
-  const int nk = L.Q.nk();
-  std::vector<double> plane(nk, 0.0);
-#pragma omp parallel for
-  for (int k = 0; k < nk; ++k) {
-    double sum = 0.0;
-    for (int j = 0; j < nj; ++j) {
-      for (int i = 0; i < ni; ++i) {
-        const double r = L.Q(i, j, k)[0] / L.block.metrics.volume(i, j, k);
-        sum += r * r;
-      }
-    }
-    plane[k] = sum;
-  }
-  double sum = 0.0;
-  for (double s : plane) sum += s;
-  return std::sqrt(sum / (static_cast<double>(ni) * nj * nk));
-}
-
 void full_residual(flow::FlowLevel& L, double cfl) {
   refresh(L);
   flow::update_time_step(L, cfl);
-  flow::convective_residual(L);
-  flow::dissipative_residual(L, L.D);
-  combine(L);
+  flow::sweep_residual(L, {}, [&](int i, int j, int k, const Cons& q, const Cons& d) {
+    L.Q(i, j, k).q = unsteady_residual(L, i, j, k, q.q - d.q);
+  });
 }
 
 double rk5_step(flow::FlowLevel& L, const ResidualSmoother& smoother, const PseudoTime& pt) {
@@ -83,36 +52,32 @@ double rk5_step(flow::FlowLevel& L, const ResidualSmoother& smoother, const Pseu
       for (int i = 0; i < ni; ++i) L.U0(i, j, k) = L.U(i, j, k);
     }
   }
-  double residual = 0.0;
+  std::vector<double> plane_sums(nk, 0.0);
   for (int s = 0; s < 5; ++s) {
     refresh(L);
     if (s == 0) flow::update_time_step(L, pt.cfl);
-    flow::convective_residual(L);
-    const double beta = pt.rk.beta[s];
-    if (s == 0) {
-      flow::dissipative_residual(L, L.D);
-    } else if (beta > 0.0) {
-      // D <- beta D_new + (1 - beta) D, accumulated in place.
-      scale(L.D, (1.0 - beta) / beta);
-      flow::add_dissipative_residual(L, L.D);
-      scale(L.D, beta);
-    }
-    combine(L);
-    if (s == 0) residual = rms_density_residual(L);
     const double a = pt.rk.alpha[s];
-    // The smoothing acts on the local increments dt / V R, not on R: cell volumes span many
-    // orders of magnitude, and smoothing R would carry large cells' residuals into small ones.
-#pragma omp parallel for
-    for (int k = 0; k < nk; ++k) {
-      for (int j = 0; j < nj; ++j) {
-        for (int i = 0; i < ni; ++i) {
+    const double beta = pt.rk.beta[s];
+    const bool dissipate = s == 0 || beta > 0.0;
+    // One sweep per stage: the residual, D blended, the RMS of the first stage, and the local
+    // increments dt / V R into Q. The smoothing acts on the increments, not on R: cell volumes
+    // span many orders of magnitude, and smoothing R would carry large cells' residuals into
+    // small ones.
+    flow::sweep_residual(
+        L, {true, dissipate}, [&](int i, int j, int k, const Cons& q, const Cons& d) {
+          Vec5& blended = L.D(i, j, k).q;
+          if (s == 0) {
+            blended = d.q;
+          } else if (dissipate) {
+            blended = beta * d.q + (1.0 - beta) * blended;
+          }
+          const Vec5 r = unsteady_residual(L, i, j, k, q.q - blended);
+          const double volume = L.block.metrics.volume(i, j, k);
+          if (s == 0) plane_sums[k] += (r[0] / volume) * (r[0] / volume);
           const double dt_v = L.dt_over_volume(i, j, k);
-          const double implicit =
-              1.0 + a * L.physical_rate * dt_v * L.block.metrics.volume(i, j, k);
-          L.Q(i, j, k).q *= dt_v / implicit;
-        }
-      }
-    }
+          const double implicit = 1.0 + a * L.physical_rate * dt_v * volume;
+          L.Q(i, j, k).q = r * (dt_v / implicit);
+        });
     smoother.apply(L.Q);
 #pragma omp parallel for
     for (int k = 0; k < nk; ++k) {
@@ -122,7 +87,7 @@ double rk5_step(flow::FlowLevel& L, const ResidualSmoother& smoother, const Pseu
     }
   }
   refresh(L);
-  return residual;
+  return rms_of_planes(L, plane_sums);
 }
 
 }  // namespace rollsim::time

@@ -41,7 +41,4 @@ double rk5_step(flow::FlowLevel& level, const ResidualSmoother& smoother, const 
 // refreshed), into level.Q.
 void full_residual(flow::FlowLevel& level, double cfl);
 
-// sqrt(sum over cells of (R_rho / V)^2 / cells) of level.Q, summed plane by plane in order.
-double rms_density_residual(const flow::FlowLevel& level);
-
 }  // namespace rollsim::time

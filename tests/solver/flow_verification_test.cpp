@@ -112,6 +112,7 @@ FlowLevel manufactured_level(SchemeKind kind, int n) {
     return exact_face_flux(
         m.face_k(i, j, k), x(i, j, k), x(i + 1, j, k), x(i, j + 1, k), x(i + 1, j + 1, k));
   };
+  L.forcing = Array3<Cons>(n, n, n, Cons());
   for (int k = 0; k < n; ++k) {
     for (int j = 0; j < n; ++j) {
       for (int i = 0; i < n; ++i) {

@@ -1,0 +1,267 @@
+// SPDX-License-Identifier: MIT
+// The face fluxes of a level and the sweep that sums them into each cell's residual.
+//
+// The sweep visits the cells plane by plane in k, row by row in j, along i, and hands each cell
+// the net outward convective flux and the net dissipative flux of its six faces. Every face's
+// flux is computed once per sweep (a k-face plane, a j-face row and an i-face line are kept while
+// their two cells are visited), so one pass over memory evaluates the whole residual: the
+// arrays that do not fit in cache are read once and each cell's result is written once.
+// Each cell's sum is taken in one fixed order, (i faces + j faces) + k faces, from fluxes that
+// are pure functions of the state, so the result does not depend on the number of threads
+// (a thread's first k-face plane is its neighbour's last, computed again, bit for bit).
+#pragma once
+
+#include <omp.h>
+
+#include <array>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "flow/flow_level.hpp"
+
+namespace rollsim::flow {
+namespace sweep_detail {
+
+// Direction D of the block: cells t = 0 .. n - 1 along lines numbered by (a, b), the other two
+// indices in (i, j, k) order; face t lies between cells t - 1 and t.
+template <int D>
+struct Axis {
+  static int n(const grid::Block& g) { return D == 0 ? g.ci() : D == 1 ? g.cj() : g.ck(); }
+  static std::array<int, 3> cell(int t, int a, int b) {
+    if constexpr (D == 0) return {t, a, b};
+    if constexpr (D == 1) return {a, t, b};
+    return {a, b, t};
+  }
+  static const Vec3& face(const grid::Metrics& m, int t, int a, int b) {
+    if constexpr (D == 0) return m.face_i(t, a, b);
+    if constexpr (D == 1) return m.face_j(a, t, b);
+    return m.face_k(a, b, t);
+  }
+  static double speed(const grid::Block& g, int t, int a, int b) {
+    if constexpr (D == 0) return g.speed_i(t, a, b);
+    if constexpr (D == 1) return g.speed_j(a, t, b);
+    return g.speed_k(a, b, t);
+  }
+  static bool periodic(const bc::BlockBoundaries& bc) {
+    return D == 1 && bc.j == bc::Side::kPeriodic;
+  }
+};
+
+template <class A, int D>
+const auto& at(const A& f, int t, int a, int b) {
+  const auto c = Axis<D>::cell(t, a, b);
+  return f(c[0], c[1], c[2]);
+}
+
+// Whether face t of line (a, b) is a slip wall: the k = 0 body faces outside the wake cut.
+template <int D>
+bool is_wall(const FlowLevel& L, int t, int a, int b) {
+  return D == 2 && t == 0 && bc::is_wall_face(L.block, L.bc, a, b);
+}
+
+template <int D>
+Cons central_face(const FlowLevel& L, int t, int a, int b, const Vec3& S, double g) {
+  return flux::jst_central_flux(at<Field<Cons>, D>(L.U, t - 1, a, b),
+                                at<Field<Prim>, D>(L.W, t - 1, a, b),
+                                at<Field<Cons>, D>(L.U, t, a, b),
+                                at<Field<Prim>, D>(L.W, t, a, b),
+                                S,
+                                g);
+}
+
+// The central flux of face t, or on a slip wall the pressure flux (0, p_w S, p_w x_t . S).
+// The face kernels write their flux in place: returned by value, the five numbers would be read
+// back as vectors right after their scalar stores, which stalls on store forwarding.
+template <int D>
+void convective_face(const FlowLevel& L, int t, int a, int b, Cons& out) {
+  const Vec3& S = Axis<D>::face(L.block.metrics, t, a, b);
+  if (S.isZero(0.0)) {  // a collapsed face carries no flux
+    out = Cons();
+    return;
+  }
+  const double g = Axis<D>::speed(L.block, t, a, b);
+  if (is_wall<D>(L, t, a, b)) {
+    const double p =
+        bc::wall_pressure(at<Field<Prim>, D>(L.W, 0, a, b), at<Field<Prim>, D>(L.W, 1, a, b));
+    out = Cons(0.0, p * S, p * g);
+    return;
+  }
+  out = central_face<D>(L, t, a, b, S, g);
+}
+
+// The Martinelli-scaled radius of the cell on the far side of face t in direction D for a
+// ghost cell: the cell itself where the ghost is a copy of a block cell (the O closure, the wake
+// cut), otherwise the interior neighbour.
+template <int D>
+double ghost_phi(const FlowLevel& L, int t, int a, int b, int n) {
+  if (D == 2 && t == 0 && L.bc.k_min == bc::Side::kBody && L.block.topology.is_cut_face(a, b)) {
+    return L.phi(a, L.block.topology.cut_partner_cell_j(b), 0)[2];
+  }
+  return at<Array3<Vec3>, D>(L.phi, t == 0 ? 0 : n - 1, a, b)[D];
+}
+
+template <int D>
+void dissipative_face(const FlowLevel& L, const flux::Jst& s, int t, int a, int b, Cons& out) {
+  const Vec3& S = Axis<D>::face(L.block.metrics, t, a, b);
+  if (S.isZero(0.0) || is_wall<D>(L, t, a, b)) {
+    out = Cons();
+    return;
+  }
+  const int n = Axis<D>::n(L.block);
+  const bool periodic = Axis<D>::periodic(L.bc);
+  const auto sensor = [&](int c) {
+    if (!s.pressure_sensor) return 1.0;
+    return flux::jst_pressure_sensor(at<Field<Prim>, D>(L.W, c - 1, a, b).p(),
+                                     at<Field<Prim>, D>(L.W, c, a, b).p(),
+                                     at<Field<Prim>, D>(L.W, c + 1, a, b).p());
+  };
+  const bool left_real = periodic || t > 0;
+  const bool right_real = t < n;
+  const double phi_l = left_real ? at<Array3<Vec3>, D>(L.phi, t > 0 ? t - 1 : n - 1, a, b)[D]
+                                 : ghost_phi<D>(L, t, a, b, n);
+  const double phi_r =
+      right_real ? at<Array3<Vec3>, D>(L.phi, t, a, b)[D] : ghost_phi<D>(L, t, a, b, n);
+  out = flux::jst_dissipation(s.coeffs,
+                              0.5 * (phi_l + phi_r),
+                              flux::jst_face_sensor(sensor(t - 1), sensor(t)),
+                              at<Field<Cons>, D>(L.U, t - 2, a, b),
+                              at<Field<Cons>, D>(L.U, t - 1, a, b),
+                              at<Field<Cons>, D>(L.U, t, a, b),
+                              at<Field<Cons>, D>(L.U, t + 1, a, b));
+}
+
+// The upwind scheme's dissipation: the central flux minus Roe's flux of the (MUSCL) face states.
+template <int D>
+void dissipative_face(const FlowLevel& L, const flux::Upwind& s, int t, int a, int b, Cons& out) {
+  const Vec3& S = Axis<D>::face(L.block.metrics, t, a, b);
+  if (S.isZero(0.0) || is_wall<D>(L, t, a, b)) {
+    out = Cons();
+    return;
+  }
+  const double g = Axis<D>::speed(L.block, t, a, b);
+  const Prim& w_l = at<Field<Prim>, D>(L.W, t - 1, a, b);
+  const Prim& w_r = at<Field<Prim>, D>(L.W, t, a, b);
+  const Cons central = central_face<D>(L, t, a, b, S, g);
+  if (s.first_order) {
+    out = central - flux::roe_flux(w_l, w_r, S, g, L.gas, s.roe);
+    return;
+  }
+  const auto [face_l, face_r] = flux::muscl_face_states(at<Field<Prim>, D>(L.W, t - 2, a, b),
+                                                        w_l,
+                                                        w_r,
+                                                        at<Field<Prim>, D>(L.W, t + 1, a, b),
+                                                        s.muscl);
+  out = central - flux::roe_flux(face_l, face_r, S, g, L.gas, s.roe);
+}
+
+struct FaceFluxes {
+  Cons convective;
+  Cons dissipative;
+};
+
+// Per-thread face buffers, kept between sweeps so that no sweep allocates.
+struct Buffers {
+  std::vector<FaceFluxes> k_plane;  // the k faces below the current plane, row by row
+  std::vector<FaceFluxes> k_row;    // the k faces above the current row
+  std::vector<FaceFluxes> j_low;    // the j faces below the current row
+  std::vector<FaceFluxes> j_high;   // the j faces above it
+  std::vector<FaceFluxes> j_first;  // face row j = 0, which is also row nj when j is periodic
+  std::vector<FaceFluxes> i_line;   // the ni + 1 i faces of the current row
+};
+
+inline Buffers& thread_buffers(int ni, int nj) {
+  thread_local Buffers b;
+  b.k_plane.resize(static_cast<std::size_t>(ni) * nj);
+  for (auto* v : {&b.k_row, &b.j_low, &b.j_high, &b.j_first}) v->resize(ni);
+  b.i_line.resize(ni + 1);
+  return b;
+}
+
+template <class S, class CellFn>
+void sweep(const FlowLevel& L, bool convective, const S* dissipation, CellFn& cell) {
+  const int ni = L.block.ci();
+  const int nj = L.block.cj();
+  const int nk = L.block.ck();
+  const bool periodic_j = Axis<1>::periodic(L.bc);
+  // A face's fluxes, direction D, face t of line (a, b); the parts not asked for are zero.
+  const auto face = [&]<int D>(std::integral_constant<int, D>, int t, int a, int b, FaceFluxes& f) {
+    if (convective) {
+      convective_face<D>(L, t, a, b, f.convective);
+    } else {
+      f.convective = Cons();
+    }
+    if (dissipation != nullptr) {
+      dissipative_face<D>(L, *dissipation, t, a, b, f.dissipative);
+    } else {
+      f.dissipative = Cons();
+    }
+  };
+  constexpr std::integral_constant<int, 0> along_i;
+  constexpr std::integral_constant<int, 1> along_j;
+  constexpr std::integral_constant<int, 2> along_k;
+#pragma omp parallel
+  {
+    const int threads = omp_get_num_threads();
+    const int id = omp_get_thread_num();
+    const int k_begin = static_cast<int>(static_cast<long>(nk) * id / threads);
+    const int k_end = static_cast<int>(static_cast<long>(nk) * (id + 1) / threads);
+    Buffers& buf = thread_buffers(ni, nj);
+    if (k_begin < k_end) {
+      for (int j = 0; j < nj; ++j) {
+        for (int i = 0; i < ni; ++i) face(along_k, k_begin, i, j, buf.k_plane[i + ni * j]);
+      }
+    }
+    for (int k = k_begin; k < k_end; ++k) {
+      for (int i = 0; i < ni; ++i) face(along_j, 0, i, k, buf.j_low[i]);
+      if (periodic_j) buf.j_first = buf.j_low;
+      for (int j = 0; j < nj; ++j) {
+        if (periodic_j && j == nj - 1) {
+          buf.j_high = buf.j_first;
+        } else {
+          for (int i = 0; i < ni; ++i) face(along_j, j + 1, i, k, buf.j_high[i]);
+        }
+        for (int i = 0; i <= ni; ++i) face(along_i, i, j, k, buf.i_line[i]);
+        for (int i = 0; i < ni; ++i) face(along_k, k + 1, i, j, buf.k_row[i]);
+        FaceFluxes* below = &buf.k_plane[static_cast<std::size_t>(ni) * j];
+        for (int i = 0; i < ni; ++i) {
+          const FaceFluxes& i0 = buf.i_line[i];
+          const FaceFluxes& i1 = buf.i_line[i + 1];
+          const FaceFluxes& j0 = buf.j_low[i];
+          const FaceFluxes& j1 = buf.j_high[i];
+          const FaceFluxes& k1 = buf.k_row[i];
+          const Cons q = ((i1.convective - i0.convective) + (j1.convective - j0.convective)) +
+                         (k1.convective - below[i].convective);
+          const Cons d = ((i1.dissipative - i0.dissipative) + (j1.dissipative - j0.dissipative)) +
+                         (k1.dissipative - below[i].dissipative);
+          cell(i, j, k, q, d);
+          below[i] = k1;
+        }
+        std::swap(buf.j_low, buf.j_high);
+      }
+    }
+  }
+}
+
+}  // namespace sweep_detail
+
+// Which parts of the residual a sweep evaluates; the other part is handed over as zero.
+struct ResidualParts {
+  bool convective = true;
+  bool dissipative = true;
+};
+
+// Calls cell(i, j, k, Q, D) once for every cell of the level, with Q its net outward convective
+// flux and D its net dissipative flux (R = Q - D), from the current U, W, their ghosts and the
+// radii of update_time_step. Cells run in parallel (whole k planes per thread), so `cell` may
+// write only to cell (i, j, k) and to per-plane accumulators of plane k.
+template <class CellFn>
+void sweep_residual(const FlowLevel& L, ResidualParts parts, CellFn&& cell) {
+  std::visit(
+      [&](const auto& s) {
+        sweep_detail::sweep(L, parts.convective, parts.dissipative ? &s : nullptr, cell);
+      },
+      L.scheme);
+}
+
+}  // namespace rollsim::flow
