@@ -62,17 +62,25 @@ void update_primitives_and_ghosts(const grid::Block& b,
                                   const Gas& gas,
                                   Field<Cons>& U,
                                   Field<Prim>& W) {
+#pragma omp parallel for
+  for (int k = 0; k < b.ck(); ++k) {
+    for (int j = 0; j < b.cj(); ++j) {
+      for (int i = 0; i < b.ci(); ++i) W(i, j, k) = to_prim(U(i, j, k), gas);
+    }
+  }
+  update_ghosts(b, bc, free_stream, gas, U, W);
+}
+
+void update_ghosts(const grid::Block& b,
+                   const BlockBoundaries& bc,
+                   const Prim& free_stream,
+                   const Gas& gas,
+                   Field<Cons>& U,
+                   Field<Prim>& W) {
   const int ni = b.ci();
   const int nj = b.cj();
   const int nk = b.ck();
   const auto& m = b.metrics;
-
-#pragma omp parallel for
-  for (int k = 0; k < nk; ++k) {
-    for (int j = 0; j < nj; ++j) {
-      for (int i = 0; i < ni; ++i) W(i, j, k) = to_prim(U(i, j, k), gas);
-    }
-  }
 
   // i sides: the apex line and the outflow.
 #pragma omp parallel for

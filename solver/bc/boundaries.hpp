@@ -73,4 +73,12 @@ void update_primitives_and_ghosts(const grid::Block& block,
                                   Field<Cons>& U,
                                   Field<Prim>& W);
 
+// The ghost cells alone, where the interior of W is already that of U.
+void update_ghosts(const grid::Block& block,
+                   const BlockBoundaries& bc,
+                   const Prim& free_stream,
+                   const Gas& gas,
+                   Field<Cons>& U,
+                   Field<Prim>& W);
+
 }  // namespace rollsim::bc

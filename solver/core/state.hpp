@@ -121,7 +121,7 @@ std::ostream& operator<<(std::ostream& os, const S& a) {
 // p = (gamma - 1) (rho E - rho |u|^2 / 2)
 inline Prim to_prim(const Cons& u, const Gas& gas) {
   const double rho = u.rho();
-  const Vec3 vel = u.momentum() / rho;
+  const Vec3 vel = u.momentum() * (1.0 / rho);  // one division, not three
   return Prim(rho, vel, (gas.gamma - 1.0) * (u.rho_E() - 0.5 * rho * vel.squaredNorm()));
 }
 

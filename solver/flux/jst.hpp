@@ -12,7 +12,9 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -128,13 +130,28 @@ inline double martinelli_scaled_radius(double lambda_dir,
                           (std::pow(lambda_other1, zeta) + std::pow(lambda_other2, zeta));
 }
 
+// The cube root of x >= 0 (NaN and infinity returned as they are) to a few units in the last
+// place: a first guess from the exponent bits divided by three (within 4 %), then three Halley
+// steps, each of which cubes the relative error. libm's cbrt, exact to the last bit, cost as
+// much as the rest of the time-step update.
+inline double cube_root(double x) {
+  if (x == 0.0 || !std::isfinite(x)) return x;
+  constexpr std::uint64_t kThirdOfTheExponentBias = 0x2A9F7893782DA1CEull;
+  double y = std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) / 3 + kThirdOfTheExponentBias);
+  for (int step = 0; step < 3; ++step) {
+    const double y3 = y * y * y;
+    y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+  }
+  return y;
+}
+
 // The three scaled radii (phi_i, phi_j, phi_k) of a cell for zeta = 2/3, from three cube roots
 // instead of six powers: lambda^(1/3) = c, lambda^(2/3) = c^2. Agrees with
 // martinelli_scaled_radius(..., kMartinelliZeta) to round-off (tests/solver/jst_test.cpp).
 inline Vec3 martinelli_scaled_radii(const Vec3& lambda) {
-  const double ci = std::cbrt(lambda[0]);
-  const double cj = std::cbrt(lambda[1]);
-  const double ck = std::cbrt(lambda[2]);
+  const double ci = cube_root(lambda[0]);
+  const double cj = cube_root(lambda[1]);
+  const double ck = cube_root(lambda[2]);
   return Vec3(lambda[0] + ci * (cj * cj + ck * ck),
               lambda[1] + cj * (ci * ci + ck * ck),
               lambda[2] + ck * (ci * ci + cj * cj));

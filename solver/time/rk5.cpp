@@ -46,28 +46,23 @@ double rk5_step(flow::FlowLevel& L, const ResidualSmoother& smoother, const Pseu
   const int ni = L.block.ci();
   const int nj = L.block.cj();
   const int nk = L.block.ck();
-#pragma omp parallel for
-  for (int k = 0; k < nk; ++k) {
-    for (int j = 0; j < nj; ++j) {
-      for (int i = 0; i < ni; ++i) L.U0(i, j, k) = L.U(i, j, k);
-    }
-  }
   std::vector<double> plane_sums(nk, 0.0);
+  refresh(L);  // U may have changed since the last step (a multigrid correction, a new level)
   for (int s = 0; s < 5; ++s) {
-    refresh(L);
     if (s == 0) flow::update_time_step(L, pt.cfl);
     const double a = pt.rk.alpha[s];
     const double beta = pt.rk.beta[s];
     const bool dissipate = s == 0 || beta > 0.0;
     // One sweep per stage: the residual, D blended, the RMS of the first stage, and the local
-    // increments dt / V R into Q. The smoothing acts on the increments, not on R: cell volumes
-    // span many orders of magnitude, and smoothing R would carry large cells' residuals into
-    // small ones.
+    // increments dt / V R into Q (the first stage also keeps U^(0)). The smoothing acts on the
+    // increments, not on R: cell volumes span many orders of magnitude, and smoothing R would
+    // carry large cells' residuals into small ones.
     flow::sweep_residual(
         L, {true, dissipate}, [&](int i, int j, int k, const Cons& q, const Cons& d) {
           Vec5& blended = L.D(i, j, k).q;
           if (s == 0) {
             blended = d.q;
+            L.U0(i, j, k) = L.U(i, j, k);
           } else if (dissipate) {
             blended = beta * d.q + (1.0 - beta) * blended;
           }
@@ -82,11 +77,15 @@ double rk5_step(flow::FlowLevel& L, const ResidualSmoother& smoother, const Pseu
 #pragma omp parallel for
     for (int k = 0; k < nk; ++k) {
       for (int j = 0; j < nj; ++j) {
-        for (int i = 0; i < ni; ++i) L.U(i, j, k).q = L.U0(i, j, k).q - a * L.Q(i, j, k).q;
+        for (int i = 0; i < ni; ++i) {
+          Cons& u = L.U(i, j, k);
+          u.q = L.U0(i, j, k).q - a * L.Q(i, j, k).q;
+          L.W(i, j, k) = to_prim(u, L.gas);
+        }
       }
     }
+    bc::update_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);
   }
-  refresh(L);
   return rms_of_planes(L, plane_sums);
 }
 

@@ -231,6 +231,19 @@ TEST(Jst, MartinelliScalingIsMonotoneAndFiniteOnDegenerateCells) {
   EXPECT_EQ(martinelli_scaled_radius(0.0, 0.0, 0.0, z), 0.0);
 }
 
+TEST(Jst, CubeRootAgreesWithLibmToAFewUlps) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> exponent(-300.0, 300.0);
+  for (int n = 0; n < 20000; ++n) {
+    const double x = std::pow(10.0, exponent(rng));
+    EXPECT_NEAR(cube_root(x), std::cbrt(x), 1e-15 * std::cbrt(x)) << x;  // 4.5 ulps
+  }
+  for (const double x : {1.0, 8.0, 27.0, 0.125}) EXPECT_NEAR(cube_root(x), std::cbrt(x), 1e-15);
+  EXPECT_EQ(cube_root(0.0), 0.0);
+  EXPECT_TRUE(std::isnan(cube_root(std::nan(""))));
+  EXPECT_EQ(cube_root(INFINITY), INFINITY);
+}
+
 // The cube-root form used in the solver is the general one at zeta = 2/3.
 TEST(Jst, MartinelliCubeRootFormAgreesWithTheGeneralOne) {
   std::mt19937 rng(11);
