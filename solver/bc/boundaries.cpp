@@ -43,8 +43,9 @@ Prim far_field_state(const Prim& w_in,
   const bool inflow = vn < 0.0;
   const Prim& ref = inflow ? free_stream : w_in;
   const double vn_ref = inflow ? vn_inf : vn_in;
-  const double entropy = ref.p() / std::pow(ref.rho(), gas.gamma);  // p / rho^gamma
-  const double rho = std::pow(c * c / (gas.gamma * entropy), 1.0 / g1);
+  const double c_ref = inflow ? c_inf : c_in;
+  // The entropy p / rho^gamma of the upwind side kept: rho = rho_ref (c / c_ref)^(2 / (gamma - 1)).
+  const double rho = ref.rho() * std::pow(c / c_ref, 2.0 / g1);
   const Vec3 vel = ref.velocity() + (vn - vn_ref) * n;
   return Prim(rho, vel, rho * c * c / gas.gamma);
 }

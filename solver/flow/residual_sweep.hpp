@@ -13,6 +13,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <array>
 #include <type_traits>
 #include <variant>
@@ -170,11 +171,16 @@ struct Buffers {
   std::vector<FaceFluxes> i_line;   // the ni + 1 i faces of the current row
 };
 
+// Buffers only grow: the levels of a multigrid cycle take turns, and shrinking and growing a
+// vector again would clear the regrown part each time.
 inline Buffers& thread_buffers(int ni, int nj) {
   thread_local Buffers b;
-  b.k_plane.resize(static_cast<std::size_t>(ni) * nj);
-  for (auto* v : {&b.k_row, &b.j_low, &b.j_high, &b.j_first}) v->resize(ni);
-  b.i_line.resize(ni + 1);
+  const auto at_least = [](std::vector<FaceFluxes>& v, std::size_t n) {
+    if (v.size() < n) v.resize(n);
+  };
+  at_least(b.k_plane, static_cast<std::size_t>(ni) * nj);
+  for (auto* v : {&b.k_row, &b.j_low, &b.j_high, &b.j_first}) at_least(*v, ni);
+  at_least(b.i_line, ni + 1);
   return b;
 }
 
@@ -214,10 +220,10 @@ void sweep(const FlowLevel& L, bool convective, const S* dissipation, CellFn& ce
     }
     for (int k = k_begin; k < k_end; ++k) {
       for (int i = 0; i < ni; ++i) face(along_j, 0, i, k, buf.j_low[i]);
-      if (periodic_j) buf.j_first = buf.j_low;
+      if (periodic_j) std::copy_n(buf.j_low.begin(), ni, buf.j_first.begin());
       for (int j = 0; j < nj; ++j) {
         if (periodic_j && j == nj - 1) {
-          buf.j_high = buf.j_first;
+          std::copy_n(buf.j_first.begin(), ni, buf.j_high.begin());
         } else {
           for (int i = 0; i < ni; ++i) face(along_j, j + 1, i, k, buf.j_high[i]);
         }

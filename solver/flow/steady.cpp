@@ -22,12 +22,12 @@ grid::GridSpec grid_spec_of(const GridSettings& s) {
 
 SteadySolver::SteadySolver(const CaseSpec& spec) : spec_(spec) {
   validate(spec_);
-  const grid::CoGrid grid = grid::generate_c_o_grid(grid_spec_of(spec_.grid));
-  Array3<Vec3> nodes = grid.nodes;
+  // The grid's nodes move into the block, so that the solver's peak memory holds one copy.
+  grid::CoGrid grid = grid::generate_c_o_grid(grid_spec_of(spec_.grid));
   if (spec_.steady.delta_deg != 0.0) {
-    grid::ElevonDeformation(grid, grid::ElevonSpec{}).deform(spec_.steady.delta_deg, nodes);
+    grid::ElevonDeformation(grid, grid::ElevonSpec{}).deform(spec_.steady.delta_deg, grid.nodes);
   }
-  build(grid.topology, std::move(nodes));
+  build(grid.topology, std::move(grid.nodes));
 }
 
 SteadySolver::SteadySolver(const CaseSpec& spec,

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "bc/boundaries.hpp"
 #include "flow/free_stream.hpp"
 #include "flow/residual.hpp"
 #include "flow/steady.hpp"
@@ -22,6 +23,34 @@ grid::Block deformed_tiny_block() {
   Array3<Vec3> nodes = g.nodes;
   grid::ElevonDeformation(g, grid::ElevonSpec{}).deform(10.0, nodes);
   return grid::make_block(g.topology, std::move(nodes));
+}
+
+// The characteristic far field: the outgoing Riemann invariant and the entropy and tangential
+// velocity of the interior on outflow, the incoming invariant and the free stream's on inflow.
+TEST(FarField, KeepsTheUpwindInvariants) {
+  const Gas gas;
+  const Prim w_inf = free_stream_state(0.5, 17.0, 0.0, gas);
+  const Prim w_in(0.93, Vec3(0.52, 0.03, 0.21), 0.66);
+  const double g1 = gas.gamma - 1.0;
+  const auto entropy = [&](const Prim& w) { return w.p() / std::pow(w.rho(), gas.gamma); };
+  for (const Vec3& S : {Vec3(0.7, 0.1, -0.2), Vec3(-0.6, 0.3, 0.4)}) {
+    const Prim w = bc::far_field_state(w_in, w_inf, S, 0.0, gas);
+    const Vec3 n = S.normalized();
+    const auto invariant = [&](const Prim& v, double sign) {
+      return v.velocity().dot(n) + sign * 2.0 * sound_speed(v, gas) / g1;
+    };
+    EXPECT_NEAR(invariant(w, +1), invariant(w_in, +1), 1e-14);
+    EXPECT_NEAR(invariant(w, -1), invariant(w_inf, -1), 1e-14);
+    const bool outflow = w.velocity().dot(n) > 0.0;
+    const Prim& upwind = outflow ? w_in : w_inf;
+    EXPECT_NEAR(entropy(w), entropy(upwind), 1e-13 * entropy(upwind));
+    const Vec3 tangential = w.velocity() - w.velocity().dot(n) * n;
+    const Vec3 expected = upwind.velocity() - upwind.velocity().dot(n) * n;
+    EXPECT_LT((tangential - expected).norm(), 1e-14);
+  }
+  // The free stream itself is a fixed point.
+  const Prim same = bc::far_field_state(w_inf, w_inf, Vec3(0.3, -0.8, 0.5), 0.1, gas);
+  EXPECT_LT((same.q - w_inf.q).norm(), 1e-14);
 }
 
 struct SchemeCase {
