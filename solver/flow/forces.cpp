@@ -14,7 +14,8 @@ ForceCoefficients integrate_forces(const grid::Block& b,
                                    double phi_deg,
                                    const ForceReferences& refs,
                                    double grid_roll_deg) {
-  const double unroll = -radians(grid_roll_deg);
+  const double unroll_cos = std::cos(radians(grid_roll_deg));
+  const double unroll_sin = -std::sin(radians(grid_roll_deg));
   // Sums in a fixed order (serial), so the figures do not depend on the thread count.
   Vec3 force[2] = {Vec3::Zero(), Vec3::Zero()};  // port, starboard
   Vec3 moment[2] = {Vec3::Zero(), Vec3::Zero()};
@@ -23,8 +24,8 @@ ForceCoefficients integrate_forces(const grid::Block& b,
       if (!bc::is_wall_face(b, bc, i, j)) continue;
       const Vec3& S = b.metrics.face_k(i, j, 0);  // points from the body into the flow
       const double p = bc::wall_pressure(W(i, j, 0), W(i, j, 1)) - p_inf;
-      const Vec3 f = grid::roll_about_x(-p * S, unroll);
-      const Vec3 x = grid::roll_about_x(b.k_face_centre(i, j, 0), unroll);
+      const Vec3 f = grid::roll_about_x(-p * S, unroll_cos, unroll_sin);
+      const Vec3 x = grid::roll_about_x(b.k_face_centre(i, j, 0), unroll_cos, unroll_sin);
       const int side = x.y() < 0.0 ? 0 : 1;
       force[side] += f;
       moment[side] += x.cross(f);

@@ -26,11 +26,14 @@ class GridMotion {
   ElevonDeformation deformation_;
 };
 
+// v rolled about x by the angle whose cosine and sine are c and s.
+inline Vec3 roll_about_x(const Vec3& v, double c, double s) {
+  return Vec3(v.x(), c * v.y() - s * v.z(), s * v.y() + c * v.z());
+}
+
 // v rolled by phi [rad] about x: the body's components in the wind frame.
 inline Vec3 roll_about_x(const Vec3& v, double phi) {
-  const double c = std::cos(phi);
-  const double s = std::sin(phi);
-  return Vec3(v.x(), c * v.y() - s * v.z(), s * v.y() + c * v.z());
+  return roll_about_x(v, std::cos(phi), std::sin(phi));
 }
 
 }  // namespace rollsim::grid

@@ -96,11 +96,17 @@ Metrics compute_metrics(const Array3<Vec3>& x) {
   for (int k = 0; k < nk - 1; ++k) {
     for (int j = 0; j < nj - 1; ++j) {
       for (int i = 0; i < ni - 1; ++i) {
+        // The divergence theorem over the six faces, with the face vectors already computed.
         const Vec3& o = x(i, j, k);
-        const double sum =
-            flux_of_position(i_face(x, i + 1, j, k), o) - flux_of_position(i_face(x, i, j, k), o) +
-            flux_of_position(j_face(x, i, j + 1, k), o) - flux_of_position(j_face(x, i, j, k), o) +
-            flux_of_position(k_face(x, i, j, k + 1), o) - flux_of_position(k_face(x, i, j, k), o);
+        const auto flux = [&](const Quad& f, const Vec3& S) {
+          return (face_centre(f.a, f.b, f.c, f.d) - o).dot(S);
+        };
+        const double sum = flux(i_face(x, i + 1, j, k), m.face_i(i + 1, j, k)) -
+                           flux(i_face(x, i, j, k), m.face_i(i, j, k)) +
+                           flux(j_face(x, i, j + 1, k), m.face_j(i, j + 1, k)) -
+                           flux(j_face(x, i, j, k), m.face_j(i, j, k)) +
+                           flux(k_face(x, i, j, k + 1), m.face_k(i, j, k + 1)) -
+                           flux(k_face(x, i, j, k), m.face_k(i, j, k));
         m.volume(i, j, k) = sum / 3.0;
       }
     }
