@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "bc/boundaries.hpp"
 
+#include <array>
 #include <cmath>
 
 namespace rollsim::bc {
@@ -11,6 +12,23 @@ constexpr int kGhost = Field<Prim>::kGhost;
 void set_ghost(Field<Cons>& U, Field<Prim>& W, int i, int j, int k, const Prim& w, const Gas& gas) {
   W(i, j, k) = w;
   U(i, j, k) = to_cons(w, gas);
+}
+
+// The far-field ghosts of a boundary cell: every layer the same state.
+void set_far_field_ghosts(Field<Cons>& U,
+                          Field<Prim>& W,
+                          const std::array<int, 3>& first,
+                          const std::array<int, 3>& outward,
+                          const Prim& w,
+                          const Gas& gas) {
+  const Cons u = to_cons(w, gas);
+  for (int g = 0; g < kGhost; ++g) {
+    const int i = first[0] + g * outward[0];
+    const int j = first[1] + g * outward[1];
+    const int k = first[2] + g * outward[2];
+    W(i, j, k) = w;
+    U(i, j, k) = u;
+  }
 }
 
 void copy_ghost(Field<Cons>& U, Field<Prim>& W, int i, int j, int k, int is, int js, int ks) {
@@ -93,7 +111,7 @@ void update_ghosts(const grid::Block& b,
       if (bc.i_max == Side::kFarField) {
         const Prim w = far_field_state(
             W(ni - 1, j, k), free_stream, m.face_i(ni, j, k), b.speed_i(ni, j, k), gas);
-        for (int g = 0; g < kGhost; ++g) set_ghost(U, W, ni + g, j, k, w, gas);
+        set_far_field_ghosts(U, W, {ni, j, k}, {1, 0, 0}, w, gas);
       }
     }
   }
@@ -129,7 +147,7 @@ void update_ghosts(const grid::Block& b,
       if (bc.k_max == Side::kFarField) {
         const Prim w = far_field_state(
             W(i, j, nk - 1), free_stream, m.face_k(i, j, nk), b.speed_k(i, j, nk), gas);
-        for (int g = 0; g < kGhost; ++g) set_ghost(U, W, i, j, nk + g, w, gas);
+        set_far_field_ghosts(U, W, {i, j, nk}, {0, 0, 1}, w, gas);
       }
     }
   }

@@ -2,17 +2,19 @@
 #include "flow/residual.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "flow/residual_sweep.hpp"
 
 namespace rollsim::flow {
 namespace {
 
-// The spectral radius of a cell in one direction: the larger of its two faces', so that a cell
-// beside a collapsed face (the apex line) is not credited with half its open face.
-double cell_radius(
-    const Prim& w, const Vec3& s0, const Vec3& s1, double g0, double g1, const Gas& gas) {
-  return std::max(spectral_radius(w, s0, g0, gas), spectral_radius(w, s1, g1, gas));
+// The spectral radius of a cell in one direction: the larger of its two faces',
+// |u . S - x_t . S| + c |S|, so that a cell beside a collapsed face (the apex line) is not
+// credited with half its open face. The cell's sound speed c is passed in, computed once.
+double cell_radius(const Vec3& u, double c, const Vec3& s0, const Vec3& s1, double g0, double g1) {
+  return std::max(std::abs(u.dot(s0) - g0) + c * s0.norm(),
+                  std::abs(u.dot(s1) - g1) + c * s1.norm());
 }
 
 }  // namespace
@@ -26,24 +28,26 @@ void update_time_step(FlowLevel& L, double cfl) {
     for (int j = 0; j < g.cj(); ++j) {
       for (int i = 0; i < g.ci(); ++i) {
         const Prim& w = L.W(i, j, k);
-        const double li = cell_radius(w,
+        const Vec3 u = w.velocity();
+        const double c = sound_speed(w, L.gas);
+        const double li = cell_radius(u,
+                                      c,
                                       m.face_i(i, j, k),
                                       m.face_i(i + 1, j, k),
                                       g.speed_i(i, j, k),
-                                      g.speed_i(i + 1, j, k),
-                                      L.gas);
-        const double lj = cell_radius(w,
+                                      g.speed_i(i + 1, j, k));
+        const double lj = cell_radius(u,
+                                      c,
                                       m.face_j(i, j, k),
                                       m.face_j(i, j + 1, k),
                                       g.speed_j(i, j, k),
-                                      g.speed_j(i, j + 1, k),
-                                      L.gas);
-        const double lk = cell_radius(w,
+                                      g.speed_j(i, j + 1, k));
+        const double lk = cell_radius(u,
+                                      c,
                                       m.face_k(i, j, k),
                                       m.face_k(i, j, k + 1),
                                       g.speed_k(i, j, k),
-                                      g.speed_k(i, j, k + 1),
-                                      L.gas);
+                                      g.speed_k(i, j, k + 1));
         L.dt_over_volume(i, j, k) = cfl / (li + lj + lk);
         if (scaled) {
           L.phi(i, j, k) = flux::martinelli_scaled_radii(Vec3(li, lj, lk));
