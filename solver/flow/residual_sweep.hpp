@@ -184,24 +184,22 @@ inline Buffers& thread_buffers(int ni, int nj) {
   return b;
 }
 
-template <class S, class CellFn>
-void sweep(const FlowLevel& L, bool convective, const S* dissipation, CellFn& cell) {
+// Dissipative says at compile time whether D is evaluated (the stages without it skip its sums
+// and hand over zero); without `dissipation` it must be false.
+template <bool Dissipative, class S, class CellFn>
+void sweep_with(const FlowLevel& L, bool convective, const S* dissipation, CellFn& cell) {
   const int ni = L.block.ci();
   const int nj = L.block.cj();
   const int nk = L.block.ck();
   const bool periodic_j = Axis<1>::periodic(L.bc);
-  // A face's fluxes, direction D, face t of line (a, b); the parts not asked for are zero.
+  // A face's fluxes, direction D, face t of line (a, b); a convective part not asked for is zero.
   const auto face = [&]<int D>(std::integral_constant<int, D>, int t, int a, int b, FaceFluxes& f) {
     if (convective) {
       convective_face<D>(L, t, a, b, f.convective);
     } else {
       f.convective = Cons();
     }
-    if (dissipation != nullptr) {
-      dissipative_face<D>(L, *dissipation, t, a, b, f.dissipative);
-    } else {
-      f.dissipative = Cons();
-    }
+    if constexpr (Dissipative) dissipative_face<D>(L, *dissipation, t, a, b, f.dissipative);
   };
   constexpr std::integral_constant<int, 0> along_i;
   constexpr std::integral_constant<int, 1> along_j;
@@ -238,14 +236,27 @@ void sweep(const FlowLevel& L, bool convective, const S* dissipation, CellFn& ce
           const FaceFluxes& k1 = buf.k_row[i];
           const Cons q = ((i1.convective - i0.convective) + (j1.convective - j0.convective)) +
                          (k1.convective - below[i].convective);
-          const Cons d = ((i1.dissipative - i0.dissipative) + (j1.dissipative - j0.dissipative)) +
-                         (k1.dissipative - below[i].dissipative);
-          cell(i, j, k, q, d);
+          if constexpr (Dissipative) {
+            const Cons d = ((i1.dissipative - i0.dissipative) + (j1.dissipative - j0.dissipative)) +
+                           (k1.dissipative - below[i].dissipative);
+            cell(i, j, k, q, d);
+          } else {
+            cell(i, j, k, q, Cons());
+          }
           below[i] = k1;
         }
         std::swap(buf.j_low, buf.j_high);
       }
     }
+  }
+}
+
+template <class S, class CellFn>
+void sweep(const FlowLevel& L, bool convective, const S* dissipation, CellFn& cell) {
+  if (dissipation != nullptr) {
+    sweep_with<true>(L, convective, dissipation, cell);
+  } else {
+    sweep_with<false>(L, convective, dissipation, cell);
   }
 }
 
