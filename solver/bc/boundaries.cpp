@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "core/parallel.hpp"
+
 namespace rollsim::bc {
 namespace {
 
@@ -81,7 +83,7 @@ void update_primitives_and_ghosts(const grid::Block& b,
                                   const Gas& gas,
                                   Field<Cons>& U,
                                   Field<Prim>& W) {
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(b.metrics.volume.size()))
   for (int k = 0; k < b.ck(); ++k) {
     for (int j = 0; j < b.cj(); ++j) {
       for (int i = 0; i < b.ci(); ++i) W(i, j, k) = to_prim(U(i, j, k), gas);
@@ -102,7 +104,7 @@ void update_ghosts(const grid::Block& b,
   const auto& m = b.metrics;
 
   // i sides: the apex line and the outflow.
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(b.metrics.volume.size()))
   for (int k = 0; k < nk; ++k) {
     for (int j = 0; j < nj; ++j) {
       if (bc.i_min == Side::kApexLine) {
@@ -118,7 +120,7 @@ void update_ghosts(const grid::Block& b,
 
   // j: the O closes on itself.
   if (bc.j == Side::kPeriodic) {
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(b.metrics.volume.size()))
     for (int k = 0; k < nk; ++k) {
       for (int g = 0; g < kGhost; ++g) {
         for (int i = 0; i < ni; ++i) {
@@ -130,7 +132,7 @@ void update_ghosts(const grid::Block& b,
   }
 
   // k sides: the body with the wake cut, and the far field.
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(b.metrics.volume.size()))
   for (int j = 0; j < nj; ++j) {
     for (int i = 0; i < ni; ++i) {
       if (bc.k_min == Side::kBody) {

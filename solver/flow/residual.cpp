@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/parallel.hpp"
 #include "flow/residual_sweep.hpp"
 
 namespace rollsim::flow {
@@ -23,7 +24,7 @@ void update_time_step(FlowLevel& L, double cfl) {
   const grid::Block& g = L.block;
   const grid::Metrics& m = g.metrics;
   const bool scaled = std::holds_alternative<flux::Jst>(L.scheme);
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(m.volume.size()))
   for (int k = 0; k < g.ck(); ++k) {
     for (int j = 0; j < g.cj(); ++j) {
       for (int i = 0; i < g.ci(); ++i) {

@@ -19,6 +19,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/parallel.hpp"
 #include "flow/flow_level.hpp"
 
 namespace rollsim::flow {
@@ -204,7 +205,7 @@ void sweep_with(const FlowLevel& L, bool convective, const S* dissipation, CellF
   constexpr std::integral_constant<int, 0> along_i;
   constexpr std::integral_constant<int, 1> along_j;
   constexpr std::integral_constant<int, 2> along_k;
-#pragma omp parallel
+#pragma omp parallel if (worth_threads(static_cast <std::size_t>(ni) * nj * nk))
   {
     const int threads = omp_get_num_threads();
     const int id = omp_get_thread_num();

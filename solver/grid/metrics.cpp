@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "grid/metrics.hpp"
 
+#include "core/parallel.hpp"
+
 namespace rollsim::grid {
 namespace {
 
@@ -55,7 +57,7 @@ FaceScalars swept_volumes(const Array3<Vec3>& from, const Array3<Vec3>& to) {
   FaceScalars v{Array3<double>(ni, nj - 1, nk - 1, 0.0),
                 Array3<double>(ni - 1, nj, nk - 1, 0.0),
                 Array3<double>(ni - 1, nj - 1, nk, 0.0)};
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(from.size()))
   for (int k = 0; k < nk; ++k) {
     for (int j = 0; j < nj; ++j) {
       for (int i = 0; i < ni; ++i) {
@@ -82,7 +84,7 @@ Metrics compute_metrics(const Array3<Vec3>& x) {
             Array3<Vec3>(ni - 1, nj, nk - 1, Vec3::Zero()),
             Array3<Vec3>(ni - 1, nj - 1, nk, Vec3::Zero()),
             Array3<double>(ni - 1, nj - 1, nk - 1, 0.0)};
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(x.size()))
   for (int k = 0; k < nk; ++k) {
     for (int j = 0; j < nj; ++j) {
       for (int i = 0; i < ni; ++i) {
@@ -92,7 +94,7 @@ Metrics compute_metrics(const Array3<Vec3>& x) {
       }
     }
   }
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(x.size()))
   for (int k = 0; k < nk - 1; ++k) {
     for (int j = 0; j < nj - 1; ++j) {
       for (int i = 0; i < ni - 1; ++i) {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "time/dual_time.hpp"
 
+#include "core/parallel.hpp"
+
 namespace rollsim::time {
 namespace {
 
@@ -13,7 +15,7 @@ Array3<double> face_speeds(const BackwardDifference& bdf,
   const std::size_t n = g.size();
   double* out = g.data();
   const double* now = swept_now.data();
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(n))
   for (std::size_t f = 0; f < n; ++f) {
     out[f] = (bdf.c_new * out[f] - (second ? bdf.c_prev * now[f] : 0.0)) / dtau;
   }
@@ -31,7 +33,7 @@ Array3<Cons> physical_source(const BackwardDifference& bdf,
   Array3<Cons> s(U_now.ni(), U_now.nj(), U_now.nk(), Cons());
   const bool second = bdf.c_prev != 0.0;
   const std::size_t n = s.size();
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(n))
   for (std::size_t c = 0; c < n; ++c) {
     Vec5 q = (bdf.c_now * volume_now.data()[c]) * U_now.data()[c].q;
     if (second) q += (bdf.c_prev * volume_prev.data()[c]) * U_prev.data()[c].q;

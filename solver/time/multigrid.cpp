@@ -3,6 +3,7 @@
 
 #include <utility>
 
+#include "core/parallel.hpp"
 #include "flow/residual.hpp"
 
 namespace rollsim::time {
@@ -43,7 +44,7 @@ grid::FaceScalars coarse_face_sums(const grid::FaceScalars& fine, const grid::Co
     }
     return s;
   };
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(fine.i.size()))
   for (int k = 0; k < nk; ++k) {
     for (int j = 0; j < nj; ++j) {
       for (int i = 0; i < ni; ++i) {
@@ -150,7 +151,7 @@ void Multigrid::restrict_to(int c) {
   const grid::Coarsening& plan = plans_[c - 1];
   full_residual(F, pseudo_time_.cfl);  // F.Q = R_f(U_f)
   if (C.forcing.empty()) C.forcing = Array3<Cons>(C.block.ci(), C.block.cj(), C.block.ck(), Cons());
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(F.Q.size()))
   for (int kc = 0; kc < C.block.ck(); ++kc) {
     for (int jc = 0; jc < C.block.cj(); ++jc) {
       for (int ic = 0; ic < C.block.ci(); ++ic) {
@@ -177,13 +178,13 @@ void Multigrid::restrict_to(int c) {
   C.forcing = Array3<Cons>();
   full_residual(C, pseudo_time_.cfl);
   const std::size_t n = summed.size();
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(n))
   for (std::size_t cell = 0; cell < n; ++cell) {
     summed.data()[cell].q -= C.Q.data()[cell].q;
   }
   C.forcing = std::move(summed);
   Array3<Cons>& start = restricted_[c];
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(start.size()))
   for (int kc = 0; kc < C.block.ck(); ++kc) {
     for (int jc = 0; jc < C.block.cj(); ++jc) {
       for (int ic = 0; ic < C.block.ci(); ++ic) start(ic, jc, kc) = C.U(ic, jc, kc);
@@ -198,7 +199,7 @@ void Multigrid::prolong_correction(int c) {
   const Array3<Cons>& start = restricted_[c];
   const auto& [pi, pj, pk] = prolongation_[c - 1];
   Array3<Cons> delta(C.block.ci(), C.block.cj(), C.block.ck(), Cons());
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(delta.size()))
   for (int kc = 0; kc < C.block.ck(); ++kc) {
     for (int jc = 0; jc < C.block.cj(); ++jc) {
       for (int ic = 0; ic < C.block.ci(); ++ic) {
@@ -206,7 +207,7 @@ void Multigrid::prolong_correction(int c) {
       }
     }
   }
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(F.Q.size()))
   for (int k = 0; k < F.block.ck(); ++k) {
     for (int j = 0; j < F.block.cj(); ++j) {
       for (int i = 0; i < F.block.ci(); ++i) {

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/parallel.hpp"
+
 namespace rollsim::time {
 namespace {
 
@@ -93,12 +95,12 @@ void ResidualSmoother::apply(Array3<Cons>& R) const {
   const std::ptrdiff_t sj = ni;
   const std::ptrdiff_t sk = static_cast<std::ptrdiff_t>(ni) * nj;
   // i lines one by one; j and k lines a whole row of i at a time (contiguous in memory).
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(R.size()))
   for (int k = 0; k < nk; ++k) {
     for (int j = 0; j < nj; ++j) i_.solve(&R(0, j, k), 1, 1);
     j_.solve(&R(0, 0, k), sj, ni);
   }
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(R.size()))
   for (int j = 0; j < nj; ++j) k_.solve(&R(0, j, 0), sk, ni);
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/parallel.hpp"
 #include "flow/residual.hpp"
 #include "flow/residual_sweep.hpp"
 
@@ -74,7 +75,7 @@ double rk5_step(flow::FlowLevel& L, const ResidualSmoother& smoother, const Pseu
           L.Q(i, j, k).q = r * (dt_v / implicit);
         });
     smoother.apply(L.Q);
-#pragma omp parallel for
+#pragma omp parallel for if (worth_threads(L.Q.size()))
     for (int k = 0; k < nk; ++k) {
       for (int j = 0; j < nj; ++j) {
         for (int i = 0; i < ni; ++i) {
