@@ -52,15 +52,7 @@ inline constexpr double kMartinelliZeta = 2.0 / 3.0;
 // The central part: the average of the two physical fluxes, (F(w_L) + F(w_R)) / 2, not the flux
 // of the average state. It is the same central part as roe_flux's, so the two schemes differ
 // only in their dissipation, and it is exact for a uniform state on any moving face.
-inline Cons jst_central_flux(const Prim& w_left,
-                             const Prim& w_right,
-                             const Vec3& area,
-                             double grid_normal_speed,
-                             const Gas& gas) {
-  return 0.5 * (euler_flux(w_left, area, grid_normal_speed, gas) +
-                euler_flux(w_right, area, grid_normal_speed, gas));
-}
-// The same from cell states held in both forms (u = to_cons(w)): rho E is taken from u. Written
+// The cell states come in both forms (u = to_cons(w)) and rho E is taken from u. Written
 // component by component: assembling each side's flux as a vector and adding the two stalls on
 // store forwarding, and this is the innermost kernel of the solver.
 [[gnu::always_inline]] inline Cons jst_central_flux(const Cons& u_left,
@@ -84,6 +76,17 @@ inline Cons jst_central_flux(const Prim& w_left,
   F.q[4] = 0.5 * ((u_left.rho_E() * (V_l - grid_normal_speed) + p_l * V_l) +
                   (u_right.rho_E() * (V_r - grid_normal_speed) + p_r * V_r));
   return F;
+}
+
+// The same from primitive states alone, rho E from to_cons: one kernel for the solver and its
+// tests.
+inline Cons jst_central_flux(const Prim& w_left,
+                             const Prim& w_right,
+                             const Vec3& area,
+                             double grid_normal_speed,
+                             const Gas& gas) {
+  return jst_central_flux(
+      to_cons(w_left, gas), w_left, to_cons(w_right, gas), w_right, area, grid_normal_speed);
 }
 
 // nu_i = |p_{i+1} - 2 p_i + p_{i-1}| / (p_{i+1} + 2 p_i + p_{i-1}), in [0, 1) for p > 0;
