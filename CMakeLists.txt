@@ -36,7 +36,9 @@ target_compile_options(rollsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Werr
   $<$<AND:$<BOOL:${ROLLSIM_SANITIZE}>,$<CXX_COMPILER_ID:GNU>>:-Wno-maybe-uninitialized>)
 
 if(ROLLSIM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # Line tables are all a sanitizer report needs; full debug information doubled the build.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+                      -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -33,6 +33,13 @@ target_include_directories(rollsim_numerics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rollsim_numerics
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE rollsim_warnings)
+if(ROLLSIM_SANITIZE)
+  # Use-after-scope checking poisons and unpoisons every small Eigen temporary of the flux
+  # kernels: it made the numerics 4 times slower and their build twice as long under the
+  # sanitizers. Heap and stack bounds, leaks and undefined behaviour stay checked here, and
+  # all other code keeps the scope check.
+  target_compile_options(rollsim_numerics PRIVATE -fno-sanitize-address-use-after-scope)
+endif()
 
 add_library(rollsim_io
   case/case_json.cpp

@@ -109,19 +109,21 @@ Simulation::Simulation(const CaseSpec& spec, grid::CoGrid body, SimulationState 
                       gas,
                       free_stream_state(spec_.flow.mach, spec_.flow.alpha_deg, 0.0, gas));
   set_interior_state(fine, state_.U, "simulation state");
-  volume_now_ = fine.block.metrics.volume;
   multigrid_ = time::make_multigrid(std::move(fine), spec_.numerics);
+  // The levels' volumes as move_grid has them: those of the grid at rest, which a roll keeps.
+  volume_now_ = grid::compute_metrics(body_nodes()).volume;
   if (state_.step > 0) {
     Array3<Vec3> nodes_prev;
-    motion_.place(state_.pose_prev.phi, state_.pose_prev.delta_deg, nodes_prev);
+    motion_.deflect(state_.pose_prev.delta_deg, nodes_prev);
     volume_prev_ = grid::compute_metrics(nodes_prev).volume;
+    motion_.place(state_.pose_prev.phi, state_.pose_prev.delta_deg, nodes_prev);
     swept_now_ = grid::swept_volumes(nodes_prev, nodes_now_);
   }
 }
 
 Array3<Vec3> Simulation::body_nodes() const {
   Array3<Vec3> nodes;
-  motion_.place(0.0, state_.pose.delta_deg, nodes);
+  motion_.deflect(state_.pose.delta_deg, nodes);
   return nodes;
 }
 
@@ -203,13 +205,17 @@ Simulation::InnerOutcome Simulation::converge_step(int step,
 
 void Simulation::move_grid(const GridPose& pose, const time::BackwardDifference& bdf) {
   const ScopedTimer timer(costs_.grid_motion_s);
-  Array3<Vec3> nodes;
-  motion_.place(pose.phi, pose.delta_deg, nodes);
-  swept_new_ = grid::swept_volumes(nodes_now_, nodes);
-  grid::Block block = grid::make_block(body_.topology, std::move(nodes));
-  block.face_speed = time::gcl_face_speeds(bdf, spec_.time.dtau, swept_new_, swept_now_);
-  multigrid_->finest().block = std::move(block);
-  multigrid_->update_coarse_geometry();
+  // The elevons move once per step, the roll in every inner cycle of the strong couplings: the
+  // deflected levels at rest and their metrics are kept until the deflection changes.
+  if (at_rest_delta_ != pose.delta_deg) {
+    Array3<Vec3> nodes;
+    motion_.deflect(pose.delta_deg, nodes);
+    at_rest_ = multigrid_->level_blocks(grid::make_block(body_.topology, std::move(nodes)));
+    at_rest_delta_ = pose.delta_deg;
+  }
+  multigrid_->roll_levels(at_rest_, pose.phi);
+  swept_new_ = grid::swept_volumes(nodes_now_, multigrid_->finest().block.nodes);
+  multigrid_->set_face_speeds(time::gcl_face_speeds(bdf, spec_.time.dtau, swept_new_, swept_now_));
 }
 
 ForceCoefficients Simulation::forces(const GridPose& pose) {

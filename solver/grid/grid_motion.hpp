@@ -9,6 +9,7 @@
 
 #include "core/array3.hpp"
 #include "core/vec3.hpp"
+#include "grid/block.hpp"
 #include "grid/c_o_grid.hpp"
 #include "grid/deformation.hpp"
 
@@ -21,6 +22,8 @@ class GridMotion {
   // The node positions at roll angle phi [rad] and deflection delta [deg]; `out` is resized as
   // needed. The same pose always gives bitwise the same nodes.
   void place(double phi, double delta_deg, Array3<Vec3>& out) const;
+  // The nodes at deflection delta [deg] before any roll (phi = 0).
+  void deflect(double delta_deg, Array3<Vec3>& out) const { deformation_.deform(delta_deg, out); }
 
  private:
   ElevonDeformation deformation_;
@@ -35,5 +38,11 @@ inline Vec3 roll_about_x(const Vec3& v, double c, double s) {
 inline Vec3 roll_about_x(const Vec3& v, double phi) {
   return roll_about_x(v, std::cos(phi), std::sin(phi));
 }
+
+// `out` becomes `at_rest` rolled by phi [rad] about x: its nodes and face vectors rotated, its
+// volumes copied (a rotation keeps them), its face speeds left as they were. The nodes are
+// bitwise those of GridMotion::place for the same pose; the face vectors equal those computed
+// from the rolled nodes to round-off, at a fraction of the cost.
+void roll_block(const Block& at_rest, double phi, Block& out);
 
 }  // namespace rollsim::grid

@@ -37,15 +37,24 @@ double flux_of_position(const Quad& f, const Vec3& origin) {
   return (face_centre(f.a, f.b, f.c, f.d) - origin).dot(vector_of(f));
 }
 
-// The hexahedron between a face's old and new positions: its outward surface is the new face,
-// the old face reversed and the four quads the edges sweep (edge p-q as p, q, q', p').
+// The hexahedron between a face's old and new positions, by Davies and Salmond's three triple
+// products: the exact volume of the trilinear hexahedron, which is also what the divergence
+// theorem over its bilinear faces gives (the cell volumes' formula), at half the cross products.
+// Corners numbered in binary: bit 0 along a-b, bit 1 along a-d, bit 2 from old to new.
 double swept_volume(const Quad& from, const Quad& to) {
-  const Vec3& o = from.a;
-  const double sides = flux_of_position({from.a, from.b, to.b, to.a}, o) +
-                       flux_of_position({from.b, from.c, to.c, to.b}, o) +
-                       flux_of_position({from.c, from.d, to.d, to.c}, o) +
-                       flux_of_position({from.d, from.a, to.a, to.d}, o);
-  return (flux_of_position(to, o) - flux_of_position(from, o) + sides) / 3.0;
+  const Vec3& x0 = from.a;
+  const Vec3& x1 = from.b;
+  const Vec3& x2 = from.d;
+  const Vec3& x3 = from.c;
+  const Vec3& x4 = to.a;
+  const Vec3& x5 = to.b;
+  const Vec3& x6 = to.d;
+  const Vec3& x7 = to.c;
+  const Vec3 d72 = x7 - x2;
+  const Vec3 d74 = x7 - x4;
+  return ((x7 - x1 + x6 - x0).dot(d72.cross(x3 - x0)) + (x6 - x0).dot((d72 + x5 - x0).cross(d74)) +
+          (x7 - x1).dot((x5 - x0).cross(d74 + x3 - x0))) /
+         12.0;
 }
 
 }  // namespace

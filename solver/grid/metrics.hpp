@@ -32,10 +32,11 @@ Metrics compute_metrics(const Array3<Vec3>& nodes);
 // Sum of the outward face vectors of cell (i, j, k); zero to round-off for a closed cell.
 Vec3 closure_vector(const Metrics& m, int i, int j, int k);
 
-// The volume each face sweeps as the nodes move from `from` to `to`: the hexahedron between its
-// two positions, by the same divergence formula as the cell volumes, positive when the face
-// moves along its vector. The swept volumes of a cell's six faces (outward) add up to its change
-// of volume to round-off, which is the geometric conservation law of the moving grid.
+// The volume each face sweeps as the nodes move from `from` to `to`: the trilinear hexahedron
+// between its two positions (exactly the volume the cells' divergence formula gives it),
+// positive when the face moves along its vector. The swept volumes of a cell's six faces (outward)
+// add up to its change of volume to round-off, which is the geometric conservation law of the
+// moving grid.
 FaceScalars swept_volumes(const Array3<Vec3>& from, const Array3<Vec3>& to);
 
 // Volume enclosed by the block's six boundary surfaces (divergence theorem on the boundary

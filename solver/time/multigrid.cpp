@@ -5,6 +5,7 @@
 
 #include "core/parallel.hpp"
 #include "flow/residual.hpp"
+#include "grid/grid_motion.hpp"
 
 namespace rollsim::time {
 namespace {
@@ -94,13 +95,25 @@ Multigrid::Multigrid(flow::FlowLevel fine,
   }
 }
 
-void Multigrid::update_coarse_geometry() {
+std::vector<grid::Block> Multigrid::level_blocks(grid::Block fine) const {
+  std::vector<grid::Block> blocks;
+  blocks.push_back(std::move(fine));
   for (std::size_t l = 1; l < levels_.size(); ++l) {
-    const grid::Block& f = levels_[l - 1].block;
-    grid::Block& c = levels_[l].block;
-    const grid::Coarsening& plan = plans_[l - 1];
-    c = grid::make_block(c.topology, grid::coarse_nodes(f.nodes, plan));
-    if (!f.face_speed.empty()) c.face_speed = coarse_face_sums(f.face_speed, plan);
+    blocks.push_back(grid::make_block(levels_[l].block.topology,
+                                      grid::coarse_nodes(blocks.back().nodes, plans_[l - 1])));
+  }
+  return blocks;
+}
+
+void Multigrid::roll_levels(const std::vector<grid::Block>& at_rest, double phi) {
+  for (std::size_t l = 0; l < levels_.size(); ++l)
+    grid::roll_block(at_rest[l], phi, levels_[l].block);
+}
+
+void Multigrid::set_face_speeds(grid::FaceScalars fine) {
+  levels_.front().block.face_speed = std::move(fine);
+  for (std::size_t l = 1; l < levels_.size(); ++l) {
+    levels_[l].block.face_speed = coarse_face_sums(levels_[l - 1].block.face_speed, plans_[l - 1]);
   }
 }
 

@@ -45,9 +45,15 @@ class Multigrid {
   int levels() const { return static_cast<int>(levels_.size()); }
   const flow::FlowLevel& level(int l) const { return levels_[l]; }
 
-  // Re-reads the finest level's geometry (after the grid moved) into every coarse level: nodes
-  // and metrics, and face speeds summed over the fine faces each coarse face is made of.
-  void update_coarse_geometry();
+  // The blocks of every level for this finest block, the coarse ones agglomerated from it as
+  // the levels' own were: the grid at rest of roll_levels.
+  std::vector<grid::Block> level_blocks(grid::Block fine) const;
+  // Every level's geometry becomes its block at rest rolled by phi [rad] about x (a moving
+  // grid between two changes of deflection, when only the roll changes).
+  void roll_levels(const std::vector<grid::Block>& at_rest, double phi);
+  // The finest level's grid speeds x_t . S, and on each coarse face the sum over the fine faces
+  // it is made of.
+  void set_face_speeds(grid::FaceScalars fine);
 
   // The physical-time coefficient c_new / dtau of dual time on every level (0: steady). The
   // known levels' source belongs to the finest level only: on a coarse level a constant term

@@ -73,6 +73,47 @@ TEST(SweptVolumes, ArePositiveAlongTheFaceVectorAndZeroForARigidSlide) {
   EXPECT_LT(worst, 1e-13);
 }
 
+// The coupled run rolls the deflected grid's metrics instead of recomputing them from the rolled
+// nodes: the nodes must be those of GridMotion::place bit for bit, the face vectors and volumes
+// those of the rolled nodes to round-off.
+TEST(RolledBlock, HasTheNodesAndMetricsOfTheRolledGrid) {
+  const grid::CoGrid g = grid::generate_c_o_grid(grid::grid_preset("tiny"));
+  const grid::GridMotion motion(g, grid::ElevonSpec{});
+  Array3<Vec3> deflected;
+  motion.deflect(7.0, deflected);
+  const grid::Block at_rest = grid::make_block(g.topology, deflected);
+  grid::Block rolled = at_rest;
+  const double phi = 0.7;
+  grid::roll_block(at_rest, phi, rolled);
+  Array3<Vec3> placed;
+  motion.place(phi, 7.0, placed);
+  ASSERT_EQ(rolled.nodes.size(), placed.size());
+  for (std::size_t p = 0; p < placed.size(); ++p) {
+    ASSERT_EQ(rolled.nodes.data()[p], placed.data()[p]) << "node " << p;
+  }
+  const grid::Metrics direct = grid::compute_metrics(placed);
+  const auto worst_of = [](const Array3<Vec3>& a, const Array3<Vec3>& b) {
+    double worst = 0.0;
+    for (std::size_t f = 0; f < a.size(); ++f) {
+      worst = std::max(worst, (a.data()[f] - b.data()[f]).norm() / (b.data()[f].norm() + 1e-300));
+    }
+    return worst;
+  };
+  EXPECT_LT(worst_of(rolled.metrics.face_i, direct.face_i), 1e-12);
+  EXPECT_LT(worst_of(rolled.metrics.face_j, direct.face_j), 1e-12);
+  EXPECT_LT(worst_of(rolled.metrics.face_k, direct.face_k), 1e-12);
+  double worst_volume = 0.0;
+  for (std::size_t c = 0; c < direct.volume.size(); ++c) {
+    worst_volume = std::max(worst_volume,
+                            std::abs(rolled.metrics.volume.data()[c] - direct.volume.data()[c]) /
+                                direct.volume.data()[c]);
+  }
+  EXPECT_LT(worst_volume, 1e-12);
+  // And a roll back to phi = 0 is the grid at rest.
+  grid::roll_block(rolled, -phi, rolled);
+  EXPECT_LT(worst_of(rolled.metrics.face_i, at_rest.metrics.face_i), 1e-12);
+}
+
 struct SchemeCase {
   const char* name;
   SchemeKind kind;
@@ -112,14 +153,15 @@ TEST_P(GeometricConservation, UniformFlowStaysUniformOnTheRollingDeformingGrid) 
   grid::FaceScalars swept_now;
   for (int n = 0; n < 6; ++n) {
     const BackwardDifference bdf = n == 0 ? kBdf1 : kBdf2;
-    Array3<Vec3> next;
-    motion.place(pose(n + 1).first, pose(n + 1).second, next);
-    grid::FaceScalars swept_new = grid::swept_volumes(now, next);
-    grid::Block block = grid::make_block(g.topology, next);
-    block.face_speed = gcl_face_speeds(bdf, dtau, swept_new, swept_now);
+    // As the coupled run moves it: the levels deflected at rest, then rolled.
+    Array3<Vec3> at_rest;
+    motion.deflect(pose(n + 1).second, at_rest);
+    mg->roll_levels(mg->level_blocks(grid::make_block(g.topology, std::move(at_rest))),
+                    pose(n + 1).first);
     flow::FlowLevel& fine = mg->finest();
-    fine.block = std::move(block);
-    mg->update_coarse_geometry();
+    const Array3<Vec3> next = fine.block.nodes;
+    grid::FaceScalars swept_new = grid::swept_volumes(now, next);
+    mg->set_face_speeds(gcl_face_speeds(bdf, dtau, swept_new, swept_now));
     fine.physical_source = physical_source(bdf, dtau, V_now, U_now, V_prev, U_prev);
     mg->set_physical_rate(bdf.c_new / dtau);
     double residual = 0.0;
