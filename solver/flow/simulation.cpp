@@ -110,8 +110,10 @@ Simulation::Simulation(const CaseSpec& spec, grid::CoGrid body, SimulationState 
                       free_stream_state(spec_.flow.mach, spec_.flow.alpha_deg, 0.0, gas));
   set_interior_state(fine, state_.U, "simulation state");
   multigrid_ = time::make_multigrid(std::move(fine), spec_.numerics);
-  // The levels' volumes as move_grid has them: those of the grid at rest, which a roll keeps.
-  volume_now_ = grid::compute_metrics(body_nodes()).volume;
+  // The levels at rest that move_grid rolls, and their volumes, which a roll keeps.
+  at_rest_ = multigrid_->level_blocks(grid::make_block(body_.topology, body_nodes()));
+  at_rest_delta_ = state_.pose.delta_deg;
+  volume_now_ = at_rest_.front().metrics.volume;
   if (state_.step > 0) {
     Array3<Vec3> nodes_prev;
     motion_.deflect(state_.pose_prev.delta_deg, nodes_prev);

@@ -94,13 +94,13 @@ class Simulation {
   StepCosts costs_;
 
   SimulationState state_;
-  Array3<Vec3> nodes_now_;               // the grid at level n
-  Array3<double> volume_now_;            // cell volumes at level n
-  Array3<double> volume_prev_;           // ... and n - 1
-  grid::FaceScalars swept_now_;          // volumes swept from level n - 1 to n
-  grid::FaceScalars swept_new_;          // ... and from n to the grid of the current iterate
-  std::vector<grid::Block> at_rest_;     // every level deflected by at_rest_delta_, not rolled
-  std::optional<double> at_rest_delta_;  // none before the first move
+  Array3<Vec3> nodes_now_;            // the grid at level n
+  Array3<double> volume_now_;         // cell volumes at level n
+  Array3<double> volume_prev_;        // ... and n - 1
+  grid::FaceScalars swept_now_;       // volumes swept from level n - 1 to n
+  grid::FaceScalars swept_new_;       // ... and from n to the grid of the current iterate
+  std::vector<grid::Block> at_rest_;  // every level deflected by at_rest_delta_, not rolled
+  std::optional<double> at_rest_delta_;
 };
 
 }  // namespace rollsim::flow

@@ -106,8 +106,9 @@ std::vector<grid::Block> Multigrid::level_blocks(grid::Block fine) const {
 }
 
 void Multigrid::roll_levels(const std::vector<grid::Block>& at_rest, double phi) {
-  for (std::size_t l = 0; l < levels_.size(); ++l)
+  for (std::size_t l = 0; l < levels_.size(); ++l) {
     grid::roll_block(at_rest[l], phi, levels_[l].block);
+  }
 }
 
 void Multigrid::set_face_speeds(grid::FaceScalars fine) {
