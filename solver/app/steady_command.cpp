@@ -162,7 +162,7 @@ int run_steady(const SteadyOptions& o) {
                              solver->state()});
     const flow::FlowLevel& L = solver->finest();
     const Array3<double> cp =
-        flow::surface_pressure_coefficient(L.block, L.bc, L.W, L.free_stream.p());
+        flow::surface_pressure_coefficient(L.block, L.bc, L.W, L.gas, L.free_stream.p());
     io::write_vtk_surface(o.out + "/surface_cp.vtk", L.block.nodes, t, &cp);
     write_convergence_csv(o.out + "/convergence.csv", out);
     result["out"] = o.out;

@@ -7,8 +7,9 @@
 //   apex line (i min): the cells around the singular line continue across it into the cells
 //                      diametrically opposite (j + nj_cells / 2);
 //   O closure (j):     periodic;
-//   body (k min):      slip wall (velocity mirrored about the moving wall), and across the wake
-//                      cut the partner cells (topology.hpp);
+//   body (k min):      slip wall (velocity mirrored about the moving wall; the wall face's flux
+//                      is the pressure p_w of wall_pressure), and across the wake cut the
+//                      partner cells (topology.hpp);
 //   far field (k max and i max, the outflow): characteristic state from the Riemann invariants
 //                      of the interior and the free stream, inflow or outflow per face;
 //   fixed:             ghosts set by the caller and left alone (verification problems).
@@ -22,12 +23,19 @@ namespace rollsim::bc {
 
 enum class Side { kFixed, kApexLine, kPeriodic, kBody, kFarField };
 
+// How the slip wall's pressure follows from the cells next to it (wall_pressure).
+enum class WallPressure {
+  kExtrapolated,    // the central scheme's: the pressure extrapolated to the wall
+  kCharacteristic,  // the upwind scheme's: that plus the wall's acoustic response
+};
+
 struct BlockBoundaries {
   Side i_min = Side::kApexLine;
   Side i_max = Side::kFarField;
   Side j = Side::kPeriodic;  // both ends of j: periodic, or fixed
   Side k_min = Side::kBody;
   Side k_max = Side::kFarField;
+  WallPressure wall = WallPressure::kExtrapolated;
 };
 
 // The C-O block about the wing (the defaults above), and a block with all ghosts fixed.
@@ -42,10 +50,27 @@ inline bool is_wall_face(const grid::Block& b, const BlockBoundaries& bc, int i,
   return bc.k_min == Side::kBody && !b.topology.is_cut_face(i, j);
 }
 
-// The slip-wall pressure p_w = (3 p_0 - p_1) / 2 from the two cells next to the wall, or p_0
-// where that extrapolation is not positive.
-inline double wall_pressure(const Prim& w0, const Prim& w1) {
-  const double p = 1.5 * w0.p() - 0.5 * w1.p();
+// The slip-wall pressure of the k = 0 face of cell column (i, j), from the cells k = 0 and 1:
+// p_w = (3 p_0 - p_1) / 2. The characteristic rule adds rho_0 c_0 V_0, V_0 the velocity of cell
+// 0 relative to the moving wall, towards it: the pressure of the Riemann problem between the cell
+// and its mirror image, which is what an upwind flux at the wall face would give. Without it the
+// upwind scheme has no dissipation at the wall face, and on the wing its residual stalls in a
+// limit cycle in the wall cells beside the sharp leading edge. As the state converges V_0 tends
+// to zero with the cell height. Where p_w would not be positive it is p_0.
+inline double wall_pressure(const grid::Block& b,
+                            const BlockBoundaries& bc,
+                            const Field<Prim>& W,
+                            const Gas& gas,
+                            int i,
+                            int j) {
+  const Prim& w0 = W(i, j, 0);
+  double p = 1.5 * w0.p() - 0.5 * W(i, j, 1).p();
+  if (bc.wall == WallPressure::kCharacteristic) {
+    const Vec3& S = b.metrics.face_k(i, j, 0);  // points from the wall into the flow
+    const Vec3 u_wall = 1.5 * w0.velocity() - 0.5 * W(i, j, 1).velocity();
+    const double towards_wall = (b.speed_k(i, j, 0) - u_wall.dot(S)) / S.norm();
+    p += w0.rho() * sound_speed(w0, gas) * towards_wall;
+  }
   return p > 0.0 ? p : w0.p();
 }
 

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <variant>
 
 namespace rollsim::flow {
 
@@ -16,8 +17,12 @@ FlowLevel make_flow_level(grid::Block block,
   const int nj = block.cj();
   const int nk = block.ck();
   const Cons u_inf = to_cons(free_stream, gas);
+  // The wall pressure follows the scheme (bc::wall_pressure), on every level alike.
+  bc::BlockBoundaries boundaries = bc;
+  boundaries.wall = std::holds_alternative<flux::Upwind>(scheme) ? bc::WallPressure::kCharacteristic
+                                                                 : bc::WallPressure::kExtrapolated;
   FlowLevel level{std::move(block),
-                  bc,
+                  boundaries,
                   scheme,
                   gas,
                   free_stream,

@@ -37,7 +37,8 @@ struct FlowLevel {
   Array3<Cons> physical_source;  // the known levels' part; empty on coarse levels and steady
 };
 
-// A level on this block with U = free stream everywhere.
+// A level on this block with U = free stream everywhere, and bc with the scheme's wall pressure
+// rule: characteristic for the upwind scheme, extrapolated for the central one.
 FlowLevel make_flow_level(grid::Block block,
                           const bc::BlockBoundaries& bc,
                           const flux::Scheme& scheme,

@@ -9,6 +9,7 @@ namespace rollsim::flow {
 ForceCoefficients integrate_forces(const grid::Block& b,
                                    const bc::BlockBoundaries& bc,
                                    const Field<Prim>& W,
+                                   const Gas& gas,
                                    double p_inf,
                                    double alpha_deg,
                                    double phi_deg,
@@ -23,7 +24,7 @@ ForceCoefficients integrate_forces(const grid::Block& b,
     for (int i = 0; i < b.topology.i_trailing_edge; ++i) {
       if (!bc::is_wall_face(b, bc, i, j)) continue;
       const Vec3& S = b.metrics.face_k(i, j, 0);  // points from the body into the flow
-      const double p = bc::wall_pressure(W(i, j, 0), W(i, j, 1)) - p_inf;
+      const double p = bc::wall_pressure(b, bc, W, gas, i, j) - p_inf;
       const Vec3 f = grid::roll_about_x(-p * S, unroll_cos, unroll_sin);
       const Vec3 x = grid::roll_about_x(b.k_face_centre(i, j, 0), unroll_cos, unroll_sin);
       const int side = x.y() < 0.0 ? 0 : 1;
@@ -60,11 +61,12 @@ ForceCoefficients integrate_forces(const grid::Block& b,
 Array3<double> surface_pressure_coefficient(const grid::Block& b,
                                             const bc::BlockBoundaries& bc,
                                             const Field<Prim>& W,
+                                            const Gas& gas,
                                             double p_inf) {
   Array3<double> cp(b.ci(), b.cj(), 1, 0.0);
   for (int j = 0; j < b.cj(); ++j) {
     for (int i = 0; i < b.ci(); ++i) {
-      const double p = bc::is_wall_face(b, bc, i, j) ? bc::wall_pressure(W(i, j, 0), W(i, j, 1))
+      const double p = bc::is_wall_face(b, bc, i, j) ? bc::wall_pressure(b, bc, W, gas, i, j)
                                                      : 0.5 * (W(i, j, 0).p() + W(i, j, -1).p());
       cp(i, j, 0) = (p - p_inf) / kDynamicPressure;
     }

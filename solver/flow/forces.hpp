@@ -51,12 +51,13 @@ struct ForceCoefficients {
 };
 
 // The wall pressure of every k = 0 face (NaN-free; 0 on faces that are not walls) is the
-// one of bc::wall_pressure; alpha and phi set the wind axes. A grid in body axes has
-// grid_roll_deg 0; a grid rolled by phi in the wind frame (a free-to-roll run) has
+// one of bc::wall_pressure under bc's rule; alpha and phi set the wind axes. A grid in body axes
+// has grid_roll_deg 0; a grid rolled by phi in the wind frame (a free-to-roll run) has
 // grid_roll_deg = phi, and its vectors are turned back into body axes.
 ForceCoefficients integrate_forces(const grid::Block& block,
                                    const bc::BlockBoundaries& bc,
                                    const Field<Prim>& W,
+                                   const Gas& gas,
                                    double p_inf,
                                    double alpha_deg,
                                    double phi_deg,
@@ -68,6 +69,7 @@ ForceCoefficients integrate_forces(const grid::Block& block,
 Array3<double> surface_pressure_coefficient(const grid::Block& block,
                                             const bc::BlockBoundaries& bc,
                                             const Field<Prim>& W,
+                                            const Gas& gas,
                                             double p_inf);
 
 }  // namespace rollsim::flow

@@ -84,8 +84,7 @@ void convective_face(const FlowLevel& L, int t, int a, int b, Cons& out) {
   }
   const double g = Axis<D>::speed(L.block, t, a, b);
   if (is_wall<D>(L, t, a, b)) {
-    const double p =
-        bc::wall_pressure(at<Field<Prim>, D>(L.W, 0, a, b), at<Field<Prim>, D>(L.W, 1, a, b));
+    const double p = bc::wall_pressure(L.block, L.bc, L.W, L.gas, a, b);  // D = 2: (a, b) = (i, j)
     out = Cons(0.0, p * S, p * g);
     return;
   }

@@ -229,6 +229,7 @@ ForceCoefficients Simulation::forces(const GridPose& pose) {
   return integrate_forces(L.block,
                           L.bc,
                           L.W,
+                          L.gas,
                           L.free_stream.p(),
                           spec_.flow.alpha_deg,
                           phi,

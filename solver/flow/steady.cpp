@@ -61,6 +61,7 @@ ForceCoefficients SteadySolver::forces() const {
   return integrate_forces(L.block,
                           L.bc,
                           L.W,
+                          L.gas,
                           L.free_stream.p(),
                           spec_.flow.alpha_deg,
                           spec_.steady.phi_deg,

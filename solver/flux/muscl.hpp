@@ -5,16 +5,21 @@
 // D- = w_i - w_{i-1} and D+ = w_{i+1} - w_i,
 //
 //   w_L = w_i + s / 4 [(1 - kappa s) D- + (1 + kappa s) D+],
-//   s = (2 D- D+ + eps) / (D-^2 + D+^2 + eps)  where D- D+ > 0, else s = 0,
+//   s = max(0, (2 D- D+ + eps) / (D-^2 + D+^2 + eps)),
 //
 // and w_R the mirror image from cell i+1. On smooth monotone data s = 1 - O(h^2), so the face
 // value is that of the unlimited kappa-scheme (third order for kappa = 1/3, the default) up to
 // O(h^3); at a local extremum s = 0 and the face value is the cell value (first order); for
 // kappa in [-1, 1] the face value stays between w_i and w_{i+1} (no new extrema). Mirroring the
-// stencil swaps w_L and w_R exactly (bit for bit). The constant eps only removes the 0/0; it is
-// in units of the squared variable, so jumps below about sqrt(eps) are not limited.
+// stencil swaps w_L and w_R exactly (bit for bit). The constant eps removes the 0/0; it is in
+// units of the squared variable, so jumps below about sqrt(eps) are not limited. s is continuous
+// in D- and D+: were it cut to zero wherever D- D+ <= 0, a round-off change of a vanishing
+// difference would switch s between 0 and eps / (D^2 + eps), up to 1/2 for D ~ sqrt(eps), and
+// move the face value by about sqrt(eps); on the wing that grew the round-off asymmetry of the
+// grid to 1e-8 in the mirror-image flow.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -44,11 +49,12 @@ inline void validate(const MusclCoeffs& c) {
   if (c.kappa < -1.0 || c.kappa > 1.0) fail("kappa", c.kappa, "is not in [-1, 1]");
 }
 
-// Van Albada's smoothness factor s in [0, 1]: 1 where D- = D+, 0 at an extremum (D- D+ <= 0).
+// Van Albada's smoothness factor s in [0, 1]: 1 where D- = D+, 0 at an extremum (D- D+ <= -eps
+// / 2), and continuous.
 inline double van_albada(double d_minus, double d_plus, double epsilon) {
-  const double product = d_minus * d_plus;
-  if (product <= 0.0) return 0.0;
-  return (2.0 * product + epsilon) / (d_minus * d_minus + d_plus * d_plus + epsilon);
+  const double denominator = d_minus * d_minus + d_plus * d_plus + epsilon;
+  if (denominator == 0.0) return 0.0;  // eps = 0 and no differences
+  return std::max((2.0 * d_minus * d_plus + epsilon) / denominator, 0.0);
 }
 
 // Limited increment from a cell value to its face value: d_face is the difference across the

@@ -47,7 +47,7 @@ class Level3Run final : public SteppedRun {
   void write_snapshot(const std::string& dir) const override {
     const flow::FlowLevel& L = sim_.finest();
     const Array3<double> cp =
-        flow::surface_pressure_coefficient(L.block, L.bc, L.W, L.free_stream.p());
+        flow::surface_pressure_coefficient(L.block, L.bc, L.W, L.gas, L.free_stream.p());
     char name[64];
     std::snprintf(name, sizeof name, "surface_cp_tau_%08.3f.vtk", tau());
     std::filesystem::create_directories(dir + "/snapshots");

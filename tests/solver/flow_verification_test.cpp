@@ -334,7 +334,7 @@ TEST_P(Conservation, CellResidualsSumToTheBoundaryFlux) {
       // bc::is_wall_face, so that a cut treated as a wall fails). Its face vector points into
       // the flow: outward for the cell is -S.
       if (!L.block.topology.is_cut_face(i, j)) {
-        const double p = bc::wall_pressure(L.W(i, j, 0), L.W(i, j, 1));
+        const double p = bc::wall_pressure(L.block, L.bc, L.W, L.gas, i, j);
         add(Cons(0.0, -p * m.face_k(i, j, 0), 0.0));
         ++walls;
       }
@@ -356,9 +356,13 @@ INSTANTIATE_TEST_SUITE_P(Schemes, Conservation, kSchemes, kSchemeName);
 // ---------------------------------------------------------------------------------------------
 // Symmetry, threads and multigrid on the coarse wing grid
 
-CaseSpec coarse_case(double phi_deg, double delta_deg, int cycles) {
+CaseSpec coarse_case(double phi_deg,
+                     double delta_deg,
+                     int cycles,
+                     SchemeKind scheme = SchemeKind::kJst) {
   CaseSpec spec;
   spec.grid.preset = "coarse";
+  spec.numerics.scheme = scheme;
   spec.steady.phi_deg = phi_deg;
   spec.steady.delta_deg = delta_deg;
   spec.steady.max_cycles = cycles;
@@ -369,8 +373,10 @@ CaseSpec coarse_case(double phi_deg, double delta_deg, int cycles) {
 // At phi = 0 and delta = 0 the wing, the grid and the free stream are symmetric in y -> -y, so
 // the solution is: cell j mirrors cell nj - 2 - j with v reversed, and the rolling moment, the
 // yawing moment and the side force vanish.
-TEST(WingSymmetry, SolutionIsMirrorSymmetricWithoutRollOrDeflection) {
-  SteadySolver solver(coarse_case(0.0, 0.0, 60));
+class WingSymmetry : public ::testing::TestWithParam<SchemeCase> {};
+
+TEST_P(WingSymmetry, SolutionIsMirrorSymmetricWithoutRollOrDeflection) {
+  SteadySolver solver(coarse_case(0.0, 0.0, 60, GetParam().kind));
   const SteadyOutcome out = solver.solve();
   const FlowLevel& L = solver.finest();
   const grid::CoGridTopology& t = L.block.topology;
@@ -386,13 +392,15 @@ TEST(WingSymmetry, SolutionIsMirrorSymmetricWithoutRollOrDeflection) {
       }
     }
   }
-  std::printf("symmetry: %d cycles, %.1f orders, max asymmetry %.2e, C_l %.2e C_n %.2e C_Y %.2e\n",
-              out.cycles,
-              out.residual_drop_orders,
-              worst,
-              out.forces.Cl(),
-              out.forces.Cn(),
-              out.forces.CY);
+  std::printf(
+      "%s symmetry: %d cycles, %.1f orders, max asymmetry %.2e, C_l %.2e C_n %.2e C_Y %.2e\n",
+      GetParam().name,
+      out.cycles,
+      out.residual_drop_orders,
+      worst,
+      out.forces.Cl(),
+      out.forces.Cn(),
+      out.forces.CY);
   EXPECT_LT(worst, 1e-10);
   EXPECT_LT(std::abs(out.forces.Cl()), 1e-12);
   EXPECT_LT(std::abs(out.forces.Cn()), 1e-12);
@@ -401,17 +409,18 @@ TEST(WingSymmetry, SolutionIsMirrorSymmetricWithoutRollOrDeflection) {
 
 // Rolling the wing, or deflecting the elevons, the other way gives the mirror-image flow and
 // the opposite rolling moment, at every iteration count.
-TEST(WingSymmetry, RollingMomentIsOddInRollAngleAndDeflection) {
+TEST_P(WingSymmetry, RollingMomentIsOddInRollAngleAndDeflection) {
   constexpr int kCycles = 20;
   const auto rolling_moment = [](double phi, double delta) {
-    SteadySolver solver(coarse_case(phi, delta, kCycles));
+    SteadySolver solver(coarse_case(phi, delta, kCycles, GetParam().kind));
     return solver.solve().forces.Cl();
   };
   const double phi_plus = rolling_moment(10.0, 0.0);
   const double phi_minus = rolling_moment(-10.0, 0.0);
   const double delta_plus = rolling_moment(0.0, 5.0);
   const double delta_minus = rolling_moment(0.0, -5.0);
-  std::printf("C_l(phi = +-10) = %.12e, %.12e; C_l(delta = +-5) = %.12e, %.12e\n",
+  std::printf("%s: C_l(phi = +-10) = %.12e, %.12e; C_l(delta = +-5) = %.12e, %.12e\n",
+              GetParam().name,
               phi_plus,
               phi_minus,
               delta_plus,
@@ -421,6 +430,8 @@ TEST(WingSymmetry, RollingMomentIsOddInRollAngleAndDeflection) {
   EXPECT_LE(std::abs(phi_plus + phi_minus), 1e-8 * std::abs(phi_plus));
   EXPECT_LE(std::abs(delta_plus + delta_minus), 1e-8 * std::abs(delta_plus));
 }
+
+INSTANTIATE_TEST_SUITE_P(Schemes, WingSymmetry, kSchemes, kSchemeName);
 
 // Every face flux is computed once and every sum runs in a fixed order, so the thread count
 // changes nothing, to the bit.
@@ -491,6 +502,22 @@ TEST(WingMultigrid, ConvergesFasterThanTheSingleGrid) {
   ASSERT_TRUE(sg.converged) << sg.residual_drop_orders << " orders in " << sg.cycles;
   ASSERT_GT(mg_cycles, 0);
   EXPECT_GE(sg.cycles, 3 * mg_cycles);
+}
+
+// The upwind scheme at its defaults keeps converging on the wing. With the wall pressure only
+// extrapolated (no acoustic term at the wall face) its residual stalled at about 1.3 orders, in
+// a limit cycle of the wall cells beside the sharp leading edge.
+TEST(WingMultigrid, ConvergesTheUpwindScheme) {
+  CaseSpec spec = coarse_case(0.0, 0.0, 500, SchemeKind::kRoeMuscl);
+  spec.steady.residual_drop = 4.0;
+  SteadySolver solver(spec);
+  const SteadyOutcome out = solver.solve();
+  std::printf("roe-muscl: %.2f orders in %d cycles, C_L %.5f; 2 orders at cycle %d\n",
+              out.residual_drop_orders,
+              out.cycles,
+              out.forces.CL,
+              cycles_to_drop(out.history, 2.0));
+  EXPECT_TRUE(out.converged) << out.residual_drop_orders << " orders in " << out.cycles;
 }
 
 }  // namespace

@@ -36,21 +36,26 @@ TEST(Muscl, LinearDataIsReconstructedExactly) {
   }
 }
 
+// Next to a plateau s = eps / (D^2 + eps) instead of 0, so a face state can move off the
+// plateau's value by about eps / D: 1e-13 for this step of 3.
 TEST(Muscl, StepIsNotSmearedOrOvershot) {
   const MusclCoeffs c;
   const Prim lo(Vec5::Constant(1.0));
   const Prim hi(Vec5::Constant(4.0));
+  const auto expect_near = [](const Prim& got, const Prim& want) {
+    EXPECT_LE((got.q - want.q).cwiseAbs().maxCoeff(), 1e-12) << got.q.transpose();
+  };
   // Step at the face: each side keeps its own value.
   auto [left, right] = muscl_face_states(lo, lo, hi, hi, c);
-  EXPECT_EQ(left, lo);
-  EXPECT_EQ(right, hi);
+  expect_near(left, lo);
+  expect_near(right, hi);
   // Step one face downstream or upstream: both face states are the plateau's value.
   std::tie(left, right) = muscl_face_states(lo, lo, lo, hi, c);
-  EXPECT_EQ(left, lo);
-  EXPECT_EQ(right, lo);
+  expect_near(left, lo);
+  expect_near(right, lo);
   std::tie(left, right) = muscl_face_states(lo, hi, hi, hi, c);
-  EXPECT_EQ(left, hi);
-  EXPECT_EQ(right, hi);
+  expect_near(left, hi);
+  expect_near(right, hi);
 }
 
 TEST(Muscl, FaceStatesStayBetweenTheTwoCellValues) {
@@ -125,6 +130,18 @@ TEST(Muscl, IncrementIsOddAndVanAlbadaIsBounded) {
   EXPECT_EQ(van_albada(0.3, 0.3, 0.0), 1.0);
   EXPECT_EQ(van_albada(0.3, -0.3, 1e-12), 0.0);
   EXPECT_EQ(van_albada(0.0, 0.0, 0.0), 0.0);  // no 0 / 0
+}
+
+// s has no jump where D- D+ changes sign: a round-off change of a vanishing difference moves it
+// by a round-off amount, not by up to 1/2.
+TEST(Muscl, VanAlbadaIsContinuousWhereADifferenceVanishes) {
+  const double eps = MusclCoeffs{}.epsilon;
+  const double d = std::sqrt(eps);  // where a cut at D- D+ = 0 would jump by 1/2
+  for (const double tiny : {1e-300, 1e-20, 1e-16}) {
+    EXPECT_NEAR(van_albada(tiny, d, eps), van_albada(-tiny, d, eps), 1e-9) << tiny;
+    EXPECT_NEAR(van_albada(d, tiny, eps), van_albada(d, -tiny, eps), 1e-9) << tiny;
+  }
+  EXPECT_NEAR(van_albada(0.0, d, eps), 0.5, 1e-12);
 }
 
 // Face-value errors of a reconstructed sine: the cell averages of sin(2 pi x) on n periodic
