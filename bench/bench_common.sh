@@ -1,10 +1,10 @@
 # SPDX-License-Identifier: MIT
 # Sourced by the whole-run scripts: the repository root as working directory, the built
-# rollsim, and the presets from the arguments or the script's defaults.
+# rollsim (or $ROLLSIM), and the presets from the arguments or the script's defaults.
 # Usage: bench_setup OUT_DIR DEFAULT_PRESET... -- "$@"   sets rollsim, out and presets.
 bench_setup() {
   cd "$(dirname "${BASH_SOURCE[0]}")/.."
-  rollsim=build/bin/rollsim
+  rollsim=${ROLLSIM:-build/bin/rollsim}
   [ -x "$rollsim" ] || { echo "build first: cmake --build build" >&2; exit 2; }
   out=$1
   shift

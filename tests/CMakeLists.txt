@@ -6,6 +6,7 @@ add_executable(rollsim_solver_tests
   solver/body_test.cpp
   solver/c_o_grid_test.cpp
   solver/checkpoint_test.cpp
+  solver/convergence_pace_test.cpp
   solver/deformation_test.cpp
   solver/dual_time_test.cpp
   solver/dynamics_test.cpp

@@ -16,6 +16,7 @@
 
 #include "app/case_file.hpp"
 #include "case/case_json.hpp"
+#include "flow/convergence_pace.hpp"
 #include "flow/steady.hpp"
 #include "io/grid_hdf5.hpp"
 #include "io/solution_hdf5.hpp"
@@ -100,14 +101,13 @@ int run_steady(const SteadyOptions& o) {
 
   double first = 0.0;
   const int every = spec.output.progress_every;
+  flow::ConvergencePace pace;
   const flow::SteadyOutcome out = solver->solve([&](const flow::CycleRecord& r) {
     if (r.cycle == 1) first = r.residual;
-    if (r.cycle % every != 0 && r.cycle != 1) return;
     const double drop = first > 0.0 && r.residual > 0.0 ? std::log10(first / r.residual) : 0.0;
     const double s = elapsed();
-    // Time left from the drop rate so far, or from the cycle budget, whichever comes first.
-    const double by_cycles = s / r.cycle * (spec.steady.max_cycles - r.cycle);
-    const double by_drop = drop > 0.0 ? s / drop * (spec.steady.residual_drop - drop) : by_cycles;
+    pace.add(s, drop);
+    if (r.cycle % every != 0 && r.cycle != 1) return;
     std::printf(
         "cycle %5d/%d  residual %.3e  drop %.2f/%.1f  CL %.5f  Cl %+.3e  %.1f s, ~%.0f s left\n",
         r.cycle,
@@ -118,7 +118,7 @@ int run_steady(const SteadyOptions& o) {
         r.CL,
         r.Cl,
         s,
-        std::max(0.0, std::min(by_cycles, by_drop)));
+        pace.seconds_left(spec.steady.residual_drop, spec.steady.max_cycles - r.cycle));
     std::fflush(stdout);
   });
   const flow::ForceCoefficients& f = out.forces;
