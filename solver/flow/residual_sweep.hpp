@@ -103,7 +103,8 @@ double ghost_phi(const FlowLevel& L, int t, int a, int b, int n) {
 }
 
 template <int D>
-void dissipative_face(const FlowLevel& L, const flux::Jst& s, int t, int a, int b, Cons& out) {
+void dissipative_face(
+    const FlowLevel& L, const flux::Jst& s, int t, int a, int b, const Cons*, Cons& out) {
   const Vec3& S = Axis<D>::face(L.block.metrics, t, a, b);
   if (S.isZero(0.0) || is_wall<D>(L, t, a, b)) {
     out = Cons();
@@ -133,8 +134,15 @@ void dissipative_face(const FlowLevel& L, const flux::Jst& s, int t, int a, int 
 }
 
 // The upwind scheme's dissipation: the central flux minus Roe's flux of the (MUSCL) face states.
+// known_central is the face's central flux where the sweep has already computed it, else null.
 template <int D>
-void dissipative_face(const FlowLevel& L, const flux::Upwind& s, int t, int a, int b, Cons& out) {
+void dissipative_face(const FlowLevel& L,
+                      const flux::Upwind& s,
+                      int t,
+                      int a,
+                      int b,
+                      const Cons* known_central,
+                      Cons& out) {
   const Vec3& S = Axis<D>::face(L.block.metrics, t, a, b);
   if (S.isZero(0.0) || is_wall<D>(L, t, a, b)) {
     out = Cons();
@@ -143,7 +151,7 @@ void dissipative_face(const FlowLevel& L, const flux::Upwind& s, int t, int a, i
   const double g = Axis<D>::speed(L.block, t, a, b);
   const Prim& w_l = at<Field<Prim>, D>(L.W, t - 1, a, b);
   const Prim& w_r = at<Field<Prim>, D>(L.W, t, a, b);
-  const Cons central = central_face<D>(L, t, a, b, S, g);
+  const Cons central = known_central ? *known_central : central_face<D>(L, t, a, b, S, g);
   if (s.first_order) {
     out = central - flux::roe_flux(w_l, w_r, S, g, L.gas, s.roe);
     return;
@@ -199,7 +207,12 @@ void sweep_with(const FlowLevel& L, bool convective, const S* dissipation, CellF
     } else {
       f.convective = Cons();
     }
-    if constexpr (Dissipative) dissipative_face<D>(L, *dissipation, t, a, b, f.dissipative);
+    // Off walls and collapsed faces the convective flux is the central one, which the upwind
+    // dissipation would otherwise compute again.
+    if constexpr (Dissipative) {
+      const Cons* central = convective ? &f.convective : nullptr;
+      dissipative_face<D>(L, *dissipation, t, a, b, central, f.dissipative);
+    }
   };
   constexpr std::integral_constant<int, 0> along_i;
   constexpr std::integral_constant<int, 1> along_j;
