@@ -51,12 +51,13 @@ inline bool is_wall_face(const grid::Block& b, const BlockBoundaries& bc, int i,
 }
 
 // The slip-wall pressure of the k = 0 face of cell column (i, j), from the cells k = 0 and 1:
-// p_w = (3 p_0 - p_1) / 2. The characteristic rule adds rho_0 c_0 V_0, V_0 the velocity of cell
-// 0 relative to the moving wall, towards it: the pressure of the Riemann problem between the cell
-// and its mirror image, which is what an upwind flux at the wall face would give. Without it the
-// upwind scheme has no dissipation at the wall face, and on the wing its residual stalls in a
-// limit cycle in the wall cells beside the sharp leading edge. As the state converges V_0 tends
-// to zero with the cell height. Where p_w would not be positive it is p_0.
+// p_w = (3 p_0 - p_1) / 2. The characteristic rule adds rho_0 c_0 V_w, V_w the velocity
+// extrapolated the same way to the wall, relative to the moving wall and towards it: the pressure
+// of the Riemann problem between the flow and its mirror image, which is what an upwind flux at
+// the wall face would give. Without it the upwind scheme has no dissipation at the wall face, and
+// on the wing its residual stalls in a limit cycle in the wall cells beside the sharp leading
+// edge. V_w vanishes at second order in the cell height for a converged smooth flow. Where p_w
+// would not be positive it is p_0.
 inline double wall_pressure(const grid::Block& b,
                             const BlockBoundaries& bc,
                             const Field<Prim>& W,
