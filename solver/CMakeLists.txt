@@ -25,6 +25,7 @@ add_library(rollsim_numerics
   grid/quality.cpp
   grid/stretching.cpp
   time/dual_time.cpp
+  time/lu_sgs.cpp
   time/multigrid.cpp
   time/residual_smoothing.cpp
   time/rk5.cpp

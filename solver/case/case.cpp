@@ -146,6 +146,8 @@ void validate_numerics(const NumericsSettings& n) {
   if (n.smoothing != -1.0 && !(n.smoothing >= 0.0 && n.smoothing <= 10.0)) {
     fail("numerics.smoothing", show(n.smoothing) + " is neither -1 (auto) nor in [0, 10]");
   }
+  check("numerics.lu_sgs.cfl", n.lu_sgs.cfl, left_open_interval(0.0, 1e12));
+  check("numerics.lu_sgs.omega", n.lu_sgs.omega, closed_interval(1.0, 4.0));
 
   const MultigridSettings& m = n.multigrid;
   check_in("numerics.multigrid.levels", m.levels, 1, 6);

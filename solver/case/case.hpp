@@ -61,6 +61,15 @@ struct MultigridSettings {  // case key: numerics.multigrid
   bool operator==(const MultigridSettings&) const = default;
 };
 
+enum class SmootherKind { kRk5, kLuSgs };  // case values "rk5", "lu-sgs"
+
+struct LuSgsSettings {  // case key: numerics.lu_sgs (smoother lu-sgs only; time/lu_sgs.hpp)
+  double cfl = 1e6;     // pseudo-time CFL number; the default makes the step Newton-like
+  double omega = 1.2;   // over-relaxation of the implicit dissipation, in [1, 4]
+
+  bool operator==(const LuSgsSettings&) const = default;
+};
+
 struct NumericsSettings {  // case key: numerics
   SchemeKind scheme = SchemeKind::kJst;
   Dissipation dissipation;
@@ -69,6 +78,10 @@ struct NumericsSettings {  // case key: numerics
   // Implicit residual smoothing coefficient in [0, 10]; 0 switches it off. -1: derived from the
   // CFL number (eps = ((cfl / 2.3)^2 - 1) / 4, the stability bound of the smoothed scheme).
   double smoothing = 0.5;
+  // Pseudo-time smoother of the multigrid: the explicit RK5 above, or implicit LU-SGS on the
+  // levels where its operator suits the scheme (time/multigrid.hpp).
+  SmootherKind smoother = SmootherKind::kRk5;
+  LuSgsSettings lu_sgs;
   MultigridSettings multigrid;
 
   bool operator==(const NumericsSettings&) const = default;

@@ -61,12 +61,19 @@ void fields(ConstOr<MultigridSettings> auto& s, auto&& field) {
   field("coarse_vis2", s.coarse_vis2);
 }
 
+void fields(ConstOr<LuSgsSettings> auto& s, auto&& field) {
+  field("cfl", s.cfl);
+  field("omega", s.omega);
+}
+
 void fields(ConstOr<NumericsSettings> auto& s, auto&& field) {
   field("scheme", s.scheme);
   field("dissipation", s.dissipation);
   field("upwind", s.upwind);
   field("cfl", s.cfl);
   field("smoothing", s.smoothing);
+  field("smoother", s.smoother);
+  field("lu_sgs", s.lu_sgs);
   field("multigrid", s.multigrid);
 }
 
@@ -180,6 +187,8 @@ struct EnumName {
 
 constexpr EnumName<SchemeKind> kSchemeNames[] = {{SchemeKind::kJst, "jst"},
                                                  {SchemeKind::kRoeMuscl, "roe-muscl"}};
+constexpr EnumName<SmootherKind> kSmootherNames[] = {{SmootherKind::kRk5, "rk5"},
+                                                     {SmootherKind::kLuSgs, "lu-sgs"}};
 constexpr EnumName<CycleKind> kCycleNames[] = {{CycleKind::kV, "V"}, {CycleKind::kW, "W"}};
 constexpr EnumName<CouplingKind> kCouplingNames[] = {
     {CouplingKind::kTransferMatrix, "transfer-matrix"},
@@ -200,6 +209,7 @@ constexpr EnumName<SegmentKind> kSegmentNames[] = {
 
 // Chosen by the enum type: the argument only selects the overload.
 std::span<const EnumName<SchemeKind>> names_of(SchemeKind) { return kSchemeNames; }
+std::span<const EnumName<SmootherKind>> names_of(SmootherKind) { return kSmootherNames; }
 std::span<const EnumName<CycleKind>> names_of(CycleKind) { return kCycleNames; }
 std::span<const EnumName<CouplingKind>> names_of(CouplingKind) { return kCouplingNames; }
 std::span<const EnumName<SegmentKind>> names_of(SegmentKind) { return kSegmentNames; }

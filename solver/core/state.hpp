@@ -132,6 +132,11 @@ inline Cons to_cons(const Prim& w, const Gas& gas) {
   return Cons(rho, rho * vel, w.p() / (gas.gamma - 1.0) + 0.5 * rho * vel.squaredNorm());
 }
 
+// Whether a state is physical: positive density and pressure.
+inline bool admissible(const Cons& u, const Gas& gas) {
+  return u.rho() > 0.0 && to_prim(u, gas).p() > 0.0;
+}
+
 // c = sqrt(gamma p / rho)
 inline double sound_speed(const Prim& w, const Gas& gas) {
   return std::sqrt(gas.gamma * w.p() / w.rho());

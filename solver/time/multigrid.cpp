@@ -19,11 +19,6 @@ ResidualSmoother smoother_for(const flow::FlowLevel& L, double eps) {
       L.block.ci(), L.block.cj(), L.block.ck(), eps, L.bc.j == bc::Side::kPeriodic);
 }
 
-// Whether a state is physical (positive density and pressure).
-bool admissible(const Cons& u, const Gas& gas) {
-  return u.rho() > 0.0 && to_prim(u, gas).p() > 0.0;
-}
-
 // Coarse face (node plane P, cell column a, b) is the fine faces of plane plan(P) over the fine
 // cells of columns a, b; a face-additive quantity (x_t . S) is their sum.
 grid::FaceScalars coarse_face_sums(const grid::FaceScalars& fine, const grid::Coarsening& plan) {
@@ -71,6 +66,10 @@ Multigrid::Multigrid(flow::FlowLevel fine,
                      const MultigridOptions& options,
                      const PseudoTime& pseudo_time)
     : options_(options), pseudo_time_(pseudo_time) {
+  if (numerics.smoother == SmootherKind::kLuSgs) {
+    lu_sgs_ = LuSgs{numerics.lu_sgs.cfl, numerics.lu_sgs.omega};
+    lu_sgs_coarse_ = numerics.scheme == SchemeKind::kRoeMuscl;
+  }
   const double eps = smoothing_of(numerics);
   levels_.push_back(std::move(fine));
   smoothers_.push_back(smoother_for(levels_.front(), eps));
@@ -138,8 +137,11 @@ double Multigrid::cycle() {
   return residual;
 }
 
-double Multigrid::fine_step() {
-  return rk5_step(levels_.front(), smoothers_.front(), pseudo_time_);
+double Multigrid::fine_step() { return smooth(0); }
+
+double Multigrid::smooth(int l) {
+  if (lu_sgs_ && (l == 0 || lu_sgs_coarse_)) return lu_sgs_step(levels_[l], *lu_sgs_);
+  return rk5_step(levels_[l], smoothers_[l], pseudo_time_);
 }
 
 void Multigrid::correct_from(int coarse) {
@@ -150,11 +152,10 @@ void Multigrid::correct_from(int coarse) {
 }
 
 void Multigrid::visit(int l) {
-  flow::FlowLevel& L = levels_[l];
-  for (int s = 0; s < options_.pre_sweeps; ++s) rk5_step(L, smoothers_[l], pseudo_time_);
+  for (int s = 0; s < options_.pre_sweeps; ++s) smooth(l);
   if (l + 1 < levels()) {
     correct_from(l + 1);
-    for (int s = 0; s < options_.post_sweeps; ++s) rk5_step(L, smoothers_[l], pseudo_time_);
+    for (int s = 0; s < options_.post_sweeps; ++s) smooth(l);
   }
 }
 

@@ -1,19 +1,27 @@
 // SPDX-License-Identifier: MIT
 // Full approximation storage (FAS) multigrid over a hierarchy of C-O levels (Jameson 1983):
-// on each level one RK5 step; the state (volume-weighted) and the residual (summed) are
+// on each level one pseudo-time step; the state (volume-weighted) and the residual (summed) are
 // restricted to the next coarser level, which is driven by the forcing
 // P_c = sum R_f - R_c(U_c^0) so that its solution corrects the fine one; the correction
 // U_c - U_c^0 comes back by trilinear interpolation in index space. A V cycle visits each
 // coarser level once per visit of its parent, a W cycle twice.
+//
+// The pseudo-time step is RK5 (time/rk5.hpp), or with numerics.smoother lu-sgs the implicit
+// LU-SGS step (time/lu_sgs.hpp) on the finest level and, for roe-muscl, on every level. The
+// coarse levels of jst keep RK5: their operator (central flux, a constant 2nd difference on
+// Martinelli-scaled radii) is not dominated by LU-SGS's upwind-like implicit operator, and with
+// LU-SGS there the W cycle diverged on the `coarse` grid.
 #pragma once
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "case/case.hpp"
 #include "flow/flow_level.hpp"
 #include "grid/coarsening.hpp"
+#include "time/lu_sgs.hpp"
 #include "time/residual_smoothing.hpp"
 #include "time/rk5.hpp"
 
@@ -35,9 +43,9 @@ class Multigrid {
             const MultigridOptions& options,
             const PseudoTime& pseudo_time);
 
-  // One cycle; returns the RMS density residual of the finest level's first RK stage.
+  // One cycle; returns the RMS density residual of the finest level before its step.
   double cycle();
-  // One RK5 step of the finest level without the coarse levels (single-grid cost).
+  // One pseudo-time step of the finest level without the coarse levels (single-grid cost).
   double fine_step();
 
   flow::FlowLevel& finest() { return levels_.front(); }
@@ -68,8 +76,13 @@ class Multigrid {
   void restrict_to(int coarse);
   void prolong_correction(int coarse);
 
+  // One pseudo-time step of level l: LU-SGS where it is chosen and suits the level, else RK5.
+  double smooth(int l);
+
   MultigridOptions options_;
   PseudoTime pseudo_time_;
+  std::optional<LuSgs> lu_sgs_;
+  bool lu_sgs_coarse_ = false;  // LU-SGS on the coarse levels too
   std::vector<flow::FlowLevel> levels_;
   std::vector<grid::Coarsening> plans_;  // plans_[l]: level l to l + 1
   std::vector<std::array<grid::Prolongation1d, 3>> prolongation_;

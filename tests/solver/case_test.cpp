@@ -105,6 +105,8 @@ CaseSpec everything_changed() {
   c.numerics.upwind = {0.05, -1.0 / 3.0, 1e-300};
   c.numerics.cfl = 2.5;
   c.numerics.smoothing = 0.7;
+  c.numerics.smoother = SmootherKind::kLuSgs;
+  c.numerics.lu_sgs = {12.5, 1.0 + 1.0 / 3.0};
   c.numerics.multigrid = {4, CycleKind::kV, 2, 1, 1.0 / 7.0};
   c.steady = {5.5, -2.5, 12, 8.5, "start.h5"};
   c.time = {0.1, 10.3, 7, 3.0, 2e-7};
@@ -215,6 +217,11 @@ TEST(Case, OutOfRangeValuesNameTheirPath) {
   for (const double smoothing : {-1.0, 0.0, 10.0}) {
     EXPECT_EQ(error("/numerics/smoothing", smoothing), "") << smoothing;
   }
+  EXPECT_EQ(error("/numerics/smoother", "sor"),
+            "numerics.smoother: 'sor' is not one of rk5, lu-sgs");
+  EXPECT_EQ(error("/numerics/lu_sgs/omega", 0.9), "numerics.lu_sgs.omega: 0.9 is not in [1, 4]");
+  EXPECT_TRUE(
+      starts_with(error("/numerics/lu_sgs/cfl", 0), "numerics.lu_sgs.cfl: 0 is not in (0, "));
   EXPECT_EQ(error("/time/tau_end", 10.3), "") << "tau_end need not be a multiple of dtau";
 }
 
@@ -252,6 +259,8 @@ TEST(Case, NanAndInfinityAreRefusedBeforeAnyComparison) {
       {"numerics.upwind.limiter_epsilon",
        [](CaseSpec& c) -> double& { return c.numerics.upwind.limiter_epsilon; }},
       {"numerics.smoothing", [](CaseSpec& c) -> double& { return c.numerics.smoothing; }},
+      {"numerics.lu_sgs.cfl", [](CaseSpec& c) -> double& { return c.numerics.lu_sgs.cfl; }},
+      {"numerics.lu_sgs.omega", [](CaseSpec& c) -> double& { return c.numerics.lu_sgs.omega; }},
       {"motion.dphi0_dtau", [](CaseSpec& c) -> double& { return c.motion.dphi0_dtau; }},
       {"schedule.segments[0].tau_end",
        [](CaseSpec& c) -> double& { return c.schedule.segments[0].tau_end; }},

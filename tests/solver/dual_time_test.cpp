@@ -12,11 +12,16 @@
 #include "grid/c_o_grid.hpp"
 #include "grid/grid_motion.hpp"
 #include "grid/metrics.hpp"
+#include "scheme_cases.hpp"
 #include "time/multigrid.hpp"
 #include "uniform_flow.hpp"
 
 namespace rollsim::time {
 namespace {
+
+using rollsim::testing::kSchemesAndSmoothers;
+using rollsim::testing::scheme_case_name;
+using rollsim::testing::SchemeCase;
 
 // The outward sum over the six faces of cell (i, j, k).
 double cell_sum(const grid::FaceScalars& f, int i, int j, int k) {
@@ -114,11 +119,6 @@ TEST(RolledBlock, HasTheNodesAndMetricsOfTheRolledGrid) {
   EXPECT_LT(worst_of(rolled.metrics.face_i, at_rest.metrics.face_i), 1e-12);
 }
 
-struct SchemeCase {
-  const char* name;
-  SchemeKind kind;
-};
-
 class GeometricConservation : public ::testing::TestWithParam<SchemeCase> {};
 
 // BDF1 then BDF2 steps with large, irregular motions: the roll phi(tau) and the elevons
@@ -128,6 +128,7 @@ class GeometricConservation : public ::testing::TestWithParam<SchemeCase> {};
 TEST_P(GeometricConservation, UniformFlowStaysUniformOnTheRollingDeformingGrid) {
   NumericsSettings numerics;
   numerics.scheme = GetParam().kind;
+  numerics.smoother = GetParam().smoother;
   const Gas gas;
   const Prim w_inf = flow::free_stream_state(0.5, 17.0, 0.0, gas);
   const Cons u_inf = to_cons(w_inf, gas);
@@ -176,11 +177,7 @@ TEST_P(GeometricConservation, UniformFlowStaysUniformOnTheRollingDeformingGrid) 
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Schemes,
-                         GeometricConservation,
-                         ::testing::Values(SchemeCase{"jst", SchemeKind::kJst},
-                                           SchemeCase{"roe_muscl", SchemeKind::kRoeMuscl}),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Schemes, GeometricConservation, kSchemesAndSmoothers, scheme_case_name);
 
 }  // namespace
 }  // namespace rollsim::time

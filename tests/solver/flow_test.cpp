@@ -10,12 +10,17 @@
 #include "flow/steady.hpp"
 #include "grid/c_o_grid.hpp"
 #include "grid/deformation.hpp"
+#include "scheme_cases.hpp"
 #include "time/multigrid.hpp"
 #include "time/rk5.hpp"
 #include "uniform_flow.hpp"
 
 namespace rollsim::flow {
 namespace {
+
+using rollsim::testing::kSchemesAndSmoothers;
+using rollsim::testing::scheme_case_name;
+using rollsim::testing::SchemeCase;
 
 // The tiny grid with the elevons at +10 deg: skewed, stretched and deformed cells.
 grid::Block deformed_tiny_block() {
@@ -53,11 +58,6 @@ TEST(FarField, KeepsTheUpwindInvariants) {
   EXPECT_LT((same.q - w_inf.q).norm(), 1e-14);
 }
 
-struct SchemeCase {
-  const char* name;
-  SchemeKind kind;
-};
-
 class FreeStream : public ::testing::TestWithParam<SchemeCase> {};
 
 // A uniform flow is an exact solution of the discrete equations on any closed cells: with the
@@ -66,6 +66,7 @@ class FreeStream : public ::testing::TestWithParam<SchemeCase> {};
 TEST_P(FreeStream, IsPreservedOnTheDeformedGrid) {
   NumericsSettings numerics;
   numerics.scheme = GetParam().kind;
+  numerics.smoother = GetParam().smoother;
   const Gas gas;
   const Prim w_inf = free_stream_state(0.5, 17.0, 20.0, gas);
   bc::BlockBoundaries bc = bc::c_o_boundaries();
@@ -81,11 +82,7 @@ TEST_P(FreeStream, IsPreservedOnTheDeformedGrid) {
   EXPECT_LT(max_deviation(mg.finest(), to_cons(w_inf, gas)), 1e-13);
 }
 
-INSTANTIATE_TEST_SUITE_P(Schemes,
-                         FreeStream,
-                         ::testing::Values(SchemeCase{"jst", SchemeKind::kJst},
-                                           SchemeCase{"roe_muscl", SchemeKind::kRoeMuscl}),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Schemes, FreeStream, kSchemesAndSmoothers, scheme_case_name);
 
 }  // namespace
 }  // namespace rollsim::flow

@@ -23,6 +23,7 @@
 #include "grid/c_o_grid.hpp"
 #include "grid/deformation.hpp"
 #include "manufactured_solution.hpp"
+#include "scheme_cases.hpp"
 #include "time/multigrid.hpp"
 #include "time/rk5.hpp"
 
@@ -34,14 +35,9 @@ using rollsim::testing::manufactured_state;
 
 const Gas kGas;
 
-struct SchemeCase {
-  const char* name;
-  SchemeKind kind;
-};
-
-const auto kSchemes = ::testing::Values(SchemeCase{"jst", SchemeKind::kJst},
-                                        SchemeCase{"roe_muscl", SchemeKind::kRoeMuscl});
-const auto kSchemeName = [](const auto& info) { return std::string(info.param.name); };
+using rollsim::testing::kSchemes;
+using rollsim::testing::SchemeCase;
+constexpr auto kSchemeName = rollsim::testing::scheme_case_name;
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -435,8 +431,7 @@ INSTANTIATE_TEST_SUITE_P(Schemes, WingSymmetry, kSchemes, kSchemeName);
 
 // Every face flux is computed once and every sum runs in a fixed order, so the thread count
 // changes nothing, to the bit.
-TEST(WingThreads, OneAndTwoThreadsGiveTheSameBits) {
-  const CaseSpec spec = coarse_case(10.0, 5.0, 10);
+void expect_same_bits_on_one_and_two_threads(const CaseSpec& spec) {
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   SteadySolver one(spec);
@@ -457,6 +452,21 @@ TEST(WingThreads, OneAndTwoThreadsGiveTheSameBits) {
   EXPECT_EQ(fa.CL, fb.CL);
   EXPECT_EQ(fa.CD, fb.CD);
   EXPECT_EQ(fa.CY, fb.CY);
+}
+
+TEST(WingThreads, OneAndTwoThreadsGiveTheSameBits) {
+  expect_same_bits_on_one_and_two_threads(coarse_case(10.0, 5.0, 10));
+}
+
+// LU-SGS's sweeps run in wavefronts whose lines are shared among the threads; on `medium` they
+// are long enough to be (the coarse grids' run on one thread).
+TEST(WingThreads, TheLuSgsSweepsGiveTheSameBitsOnOneAndTwoThreads) {
+  for (SchemeKind scheme : {SchemeKind::kJst, SchemeKind::kRoeMuscl}) {
+    CaseSpec spec = coarse_case(10.0, 5.0, 3, scheme);
+    spec.grid.preset = "medium";
+    spec.numerics.smoother = SmootherKind::kLuSgs;
+    expect_same_bits_on_one_and_two_threads(spec);
+  }
 }
 
 // The first cycle at which the residual history has dropped by `orders`, or 0 if it never did.
@@ -517,6 +527,41 @@ TEST(WingMultigrid, ConvergesTheUpwindScheme) {
               out.cycles,
               out.forces.CL,
               cycles_to_drop(out.history, 2.0));
+  EXPECT_TRUE(out.converged) << out.residual_drop_orders << " orders in " << out.cycles;
+}
+
+// The implicit smoother changes how the solution is reached, not the solution: with LU-SGS on the
+// finest level the W cycle takes the JST flow on `coarse` 6 orders down within 150 cycles (110;
+// RK5 takes 114) to the forces RK5 converges to.
+TEST(WingMultigrid, LuSgsConvergesToTheSolutionOfRk5) {
+  CaseSpec spec = coarse_case(0.0, 0.0, 150);
+  spec.steady.residual_drop = 6.0;
+  const SteadyOutcome rk5 = SteadySolver(spec).solve();
+  spec.numerics.smoother = SmootherKind::kLuSgs;
+  const SteadyOutcome lu_sgs = SteadySolver(spec).solve();
+  std::printf("jst: RK5 6 orders in %d cycles, C_L %.8f; LU-SGS in %d, C_L %.8f\n",
+              rk5.cycles,
+              rk5.forces.CL,
+              lu_sgs.cycles,
+              lu_sgs.forces.CL);
+  ASSERT_TRUE(rk5.converged);
+  EXPECT_TRUE(lu_sgs.converged) << lu_sgs.residual_drop_orders << " orders in " << lu_sgs.cycles;
+  EXPECT_NEAR(lu_sgs.forces.CL, rk5.forces.CL, 1e-5);
+  EXPECT_NEAR(lu_sgs.forces.CD, rk5.forces.CD, 1e-5);
+  EXPECT_NEAR(lu_sgs.forces.Cm(), rk5.forces.Cm(), 1e-5);
+}
+
+// With LU-SGS on every level the upwind scheme reaches 3 orders in fewer cycles than with RK5
+// (about 100 against 123), each cycle cheaper.
+TEST(WingMultigrid, LuSgsConvergesTheUpwindScheme) {
+  CaseSpec spec = coarse_case(0.0, 0.0, 115, SchemeKind::kRoeMuscl);
+  spec.steady.residual_drop = 3.0;
+  spec.numerics.smoother = SmootherKind::kLuSgs;
+  const SteadyOutcome out = SteadySolver(spec).solve();
+  std::printf("roe-muscl with LU-SGS: %.2f orders in %d cycles, C_L %.5f\n",
+              out.residual_drop_orders,
+              out.cycles,
+              out.forces.CL);
   EXPECT_TRUE(out.converged) << out.residual_drop_orders << " orders in " << out.cycles;
 }
 

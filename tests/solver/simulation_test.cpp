@@ -38,8 +38,7 @@ class Restart : public ::testing::TestWithParam<CouplingKind> {};
 
 // N steps against N/2, a new simulation from the state, and N/2 more: the same histories and
 // states. The state must carry both time levels, the grid poses and the roll history.
-TEST_P(Restart, ContinuesBitForBit) {
-  const CaseSpec spec = tiny_case(GetParam());
+void expect_bit_for_bit_restart(const CaseSpec& spec) {
   Simulation straight = Simulation::start(spec);
   const SimulationState start = straight.state();
   for (int n = 0; n < 6; ++n) straight.physical_step();
@@ -60,8 +59,21 @@ TEST_P(Restart, ContinuesBitForBit) {
   EXPECT_TRUE(bitwise_equal(a.U_prev, b.U_prev));
   // The run really moved: the elevons, and the roll unless it is held.
   EXPECT_GT(a.pose.delta_deg, 4.0);
-  if (GetParam() != CouplingKind::kFixed) {
+  if (spec.motion.coupling != CouplingKind::kFixed) {
     EXPECT_NE(a.pose.phi, 0.0);
+  }
+}
+
+TEST_P(Restart, ContinuesBitForBit) { expect_bit_for_bit_restart(tiny_case(GetParam())); }
+
+// The implicit smoother keeps no state between pseudo-time steps either, for both schemes (with
+// roe-muscl it also runs on the coarse levels).
+TEST(Restart, ContinuesBitForBitWithTheLuSgsSmoother) {
+  for (SchemeKind scheme : {SchemeKind::kJst, SchemeKind::kRoeMuscl}) {
+    CaseSpec spec = tiny_case(CouplingKind::kTrapezoidal);
+    spec.numerics.scheme = scheme;
+    spec.numerics.smoother = SmootherKind::kLuSgs;
+    expect_bit_for_bit_restart(spec);
   }
 }
 

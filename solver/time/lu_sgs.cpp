@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: MIT
+#include "time/lu_sgs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/parallel.hpp"
+#include "time/rk5.hpp"
+
+namespace rollsim::time {
+namespace {
+
+// The neighbour's term (dF . S - omega lambda dU) / 2 of the implicit operator: neighbour state
+// (U, W) with increment dU, face S outward from the cell being updated and moving with
+// g = x_t . S, dF = F(U + dU) - F(U) and lambda its spectral radius through S. Zero across a
+// collapsed face.
+Vec5 coupling(const Cons& u,
+              const Prim& w,
+              const Vec5& du,
+              const Vec3& S,
+              double g,
+              double omega,
+              const Gas& gas) {
+  if (S.isZero(0.0)) return Vec5::Zero();
+  const Vec5 dF =
+      euler_flux(to_prim(Cons(Vec5(u.q + du)), gas), S, g, gas).q - euler_flux(w, S, g, gas).q;
+  return 0.5 * (dF - (omega * spectral_radius(w, S, g, gas)) * du);
+}
+
+// A wavefront's cells cost about as much as a residual's each; shared from this many on, the
+// threads' gain outweighs their wake-up (core/parallel.hpp's bound is for lighter loops).
+constexpr std::size_t kMinParallelWavefront = 256;
+
+// Runs cell(i, j, k) over every cell in wavefronts of i lines with j + k constant, the lines of
+// a wavefront in parallel: forward (increasing j + k, increasing i) or backward.
+template <class CellFn>
+void wavefronts(int ni, int nj, int nk, bool forward, CellFn&& cell) {
+  const int fronts = nj + nk - 1;
+  for (int f = 0; f < fronts; ++f) {
+    const int m = forward ? f : fronts - 1 - f;
+    const int j_lo = std::max(0, m - (nk - 1));
+    const int j_hi = std::min(nj - 1, m);
+    const int lines = j_hi - j_lo + 1;
+#pragma omp parallel for if (lines > 1 && \
+                             static_cast <std::size_t>(lines) * ni >= kMinParallelWavefront)
+    for (int line = 0; line < lines; ++line) {
+      const int j = j_lo + line;
+      const int k = m - j;
+      if (forward) {
+        for (int i = 0; i < ni; ++i) cell(i, j, k);
+      } else {
+        for (int i = ni - 1; i >= 0; --i) cell(i, j, k);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+double lu_sgs_step(flow::FlowLevel& L, const LuSgs& settings) {
+  const int ni = L.block.ci();
+  const int nj = L.block.cj();
+  const int nk = L.block.ck();
+  const grid::Block& g = L.block;
+  const grid::Metrics& m = g.metrics;
+  const double omega = settings.omega;
+  // With a unit CFL the level's time step is V / (lambda_i + lambda_j + lambda_k).
+  full_residual(L, 1.0);
+
+  std::vector<double> plane_sums(nk, 0.0);
+#pragma omp parallel for if (worth_threads(L.Q.size()))
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < nj; ++j) {
+      for (int i = 0; i < ni; ++i) {
+        const double r = L.Q(i, j, k)[0] / m.volume(i, j, k);
+        plane_sums[k] += r * r;
+      }
+    }
+  }
+  double sum = 0.0;
+  for (double s : plane_sums) sum += s;
+  const double rms = std::sqrt(sum / (static_cast<double>(ni) * nj * nk));
+
+  // V / dt + omega (lambda_i + lambda_j + lambda_k) + c_new V / dtau.
+  const auto diagonal = [&](int i, int j, int k) {
+    const double radii = 1.0 / L.dt_over_volume(i, j, k);
+    return radii * (1.0 / settings.cfl + omega) + L.physical_rate * m.volume(i, j, k);
+  };
+  const auto neighbour = [&](int i, int j, int k, const Vec3& S, double speed) {
+    return coupling(L.U(i, j, k), L.W(i, j, k), L.Q(i, j, k).q, S, speed, omega, L.gas);
+  };
+
+  // Q: -R* becomes dU* (forward), then dU (backward), in place.
+  wavefronts(ni, nj, nk, true, [&](int i, int j, int k) {
+    Vec5 rhs = -L.Q(i, j, k).q;
+    if (i > 0) rhs -= neighbour(i - 1, j, k, -m.face_i(i, j, k), -g.speed_i(i, j, k));
+    if (j > 0) rhs -= neighbour(i, j - 1, k, -m.face_j(i, j, k), -g.speed_j(i, j, k));
+    if (k > 0) rhs -= neighbour(i, j, k - 1, -m.face_k(i, j, k), -g.speed_k(i, j, k));
+    L.Q(i, j, k).q = rhs / diagonal(i, j, k);
+  });
+  wavefronts(ni, nj, nk, false, [&](int i, int j, int k) {
+    Vec5 upper = Vec5::Zero();
+    if (i < ni - 1) upper += neighbour(i + 1, j, k, m.face_i(i + 1, j, k), g.speed_i(i + 1, j, k));
+    if (j < nj - 1) upper += neighbour(i, j + 1, k, m.face_j(i, j + 1, k), g.speed_j(i, j + 1, k));
+    if (k < nk - 1) upper += neighbour(i, j, k + 1, m.face_k(i, j, k + 1), g.speed_k(i, j, k + 1));
+    L.Q(i, j, k).q -= upper / diagonal(i, j, k);
+  });
+
+  // A cell whose new state would not be physical keeps its old one (the start from the free
+  // stream, before the flow has settled).
+#pragma omp parallel for if (worth_threads(L.Q.size()))
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < nj; ++j) {
+      for (int i = 0; i < ni; ++i) {
+        const Cons updated(Vec5(L.U(i, j, k).q + L.Q(i, j, k).q));
+        if (admissible(updated, L.gas)) L.U(i, j, k) = updated;
+      }
+    }
+  }
+  bc::update_primitives_and_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);
+  return rms;
+}
+
+}  // namespace rollsim::time

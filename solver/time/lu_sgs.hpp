@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: MIT
+// The implicit LU-SGS pseudo-time step (Yoon and Jameson 1988), matrix free: the backward-Euler
+// system of the level,
+//
+//   (V / dt + c_new V / dtau) dU + dR/dU dU = -R*(U),
+//
+// with R linearised as a first-order flux of spectral-radius dissipation, so that each face
+// couples two cells through (dF_n . S - omega lambda_n dU_n) / 2 and the diagonal is a scalar,
+// is solved approximately by one symmetric Gauss-Seidel pass: a forward sweep over the cells in
+// increasing index order, using the lower neighbours' new increments, then a backward sweep
+// using the upper ones'. dF_n is the flux difference F(U_n + dU_n) - F(U_n), so no Jacobian is
+// ever formed. Neighbours across the block's boundaries (ghost cells: far field, wall, wake cut,
+// O closure, apex) are explicit, their increment zero; their faces still add to the diagonal.
+//
+// The right-hand side is the full residual of the scheme (JST or Roe-MUSCL, with the multigrid
+// forcing and the physical-time terms), so the converged state is the scheme's; the implicit
+// operator only changes how fast it is reached. Cell (i, j, k)'s update depends only on those of
+// its lower (upper) neighbours, so the sweeps run in wavefronts of i lines with j + k constant,
+// the lines of a wavefront in parallel, and the result is the same for any number of threads.
+#pragma once
+
+#include "flow/flow_level.hpp"
+
+namespace rollsim::time {
+
+struct LuSgs {
+  double cfl = 1e6;    // pseudo-time CFL number: V / dt = (lambda_i + lambda_j + lambda_k) / cfl
+  double omega = 1.0;  // over-relaxation of the implicit dissipation, >= 1 for dominance
+};
+
+// One LU-SGS step of the level; returns the RMS density residual (R*_rho / V) before it.
+double lu_sgs_step(flow::FlowLevel& level, const LuSgs& settings);
+
+}  // namespace rollsim::time
