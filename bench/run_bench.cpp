@@ -3,7 +3,8 @@
 // iterations taken to 2 orders of residual drop (the C_l test off), while the elevons ramp and
 // the wing rolls (trapezoidal coupling, the grid moved in every inner cycle), the inner cycles a
 // step needs, and the shares of grid motion and of forces in the step; and the cost of writing
-// one checkpoint. Arguments: grid preset (0 coarse, 1 medium, 2 paper), threads.
+// one checkpoint. Arguments: grid preset (0 coarse, 1 medium, 2 paper), threads, pseudo-time
+// smoother (0 RK5, 1 LU-SGS).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <utility>
 
 #include "flow/simulation.hpp"
 #include "io/checkpoint.hpp"
@@ -20,9 +22,10 @@ namespace {
 
 const char* const kPresets[] = {"coarse", "medium", "paper"};
 
-CaseSpec ramp_case(int preset) {
+CaseSpec ramp_case(int preset, int smoother) {
   CaseSpec spec;
   spec.grid.preset = kPresets[preset];
+  spec.numerics.smoother = smoother == 0 ? SmootherKind::kRk5 : SmootherKind::kLuSgs;
   // A start converged as far as the flow at tau = 0 matters for the cost of a step.
   spec.steady.residual_drop = 3.0;
   spec.time.inner_residual_drop = 2.0;
@@ -34,12 +37,12 @@ CaseSpec ramp_case(int preset) {
   return spec;
 }
 
-// One run per preset, started on first use and a few steps into the ramp.
-Simulation& simulation(int preset) {
-  static std::map<int, std::unique_ptr<Simulation>> runs;
-  auto& run = runs[preset];
+// One run per preset and smoother, started on first use and a few steps into the ramp.
+Simulation& simulation(int preset, int smoother = 0) {
+  static std::map<std::pair<int, int>, std::unique_ptr<Simulation>> runs;
+  auto& run = runs[{preset, smoother}];
   if (!run) {
-    run = std::make_unique<Simulation>(Simulation::start(ramp_case(preset)));
+    run = std::make_unique<Simulation>(Simulation::start(ramp_case(preset, smoother)));
     for (int n = 0; n < 4; ++n) run->physical_step();
   }
   return *run;
@@ -48,7 +51,7 @@ Simulation& simulation(int preset) {
 void BM_PhysicalStep(benchmark::State& state) {
   const int preset = static_cast<int>(state.range(0));
   omp_set_num_threads(static_cast<int>(state.range(1)));
-  Simulation& sim = simulation(preset);
+  Simulation& sim = simulation(preset, static_cast<int>(state.range(2)));
   const StepCosts before = sim.costs();
   for (auto _ : state) benchmark::DoNotOptimize(sim.physical_step());
   const StepCosts& after = sim.costs();
@@ -64,7 +67,8 @@ void BM_PhysicalStep(benchmark::State& state) {
   state.counters["forces_share"] = (after.forces_s - before.forces_s) / step_s;
 }
 BENCHMARK(BM_PhysicalStep)
-    ->ArgsProduct({{0, 1, 2}, {1, 2}})
+    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}})
+    ->ArgNames({"preset", "threads", "smoother"})
     ->Iterations(4)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

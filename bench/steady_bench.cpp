@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The steady solver's cost on the study's grid (72 x 129 x 33 points, 290,816 cells) from the
-// free stream at phi = 0: microseconds per cell per W cycle (3 levels) and per fine-grid RK5
-// step, for both schemes and 1 and 2 threads, and the resident memory of the solver per cell.
-// Arguments: scheme (0 jst, 1 roe-muscl), threads.
+// free stream at phi = 0: microseconds per cell per W cycle (3 levels) and per fine-grid
+// pseudo-time step, for both schemes, both smoothers and 1 and 2 threads, and the resident
+// memory of the solver per cell. Arguments: scheme (0 jst, 1 roe-muscl), threads, smoother
+// (0 RK5, 1 LU-SGS).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 #include <sys/resource.h>
@@ -18,10 +19,11 @@ namespace {
 
 constexpr double kCells = 290816.0;  // 71 x 128 x 32
 
-CaseSpec paper_case(int scheme) {
+CaseSpec paper_case(int scheme, int smoother) {
   CaseSpec spec;
   spec.grid.preset = "paper";
   spec.numerics.scheme = scheme == 0 ? SchemeKind::kJst : SchemeKind::kRoeMuscl;
+  spec.numerics.smoother = smoother == 0 ? SmootherKind::kRk5 : SmootherKind::kLuSgs;
   return spec;
 }
 
@@ -31,22 +33,24 @@ double resident_megabytes() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 
-// Every benchmark shares one solver per scheme, built on first use; a few cycles first, so the
-// figures are of a developing flow rather than of the uniform start.
-SteadySolver& solver(int scheme) {
-  static std::unique_ptr<SteadySolver> solvers[2];
-  if (!solvers[scheme]) {
+// Every benchmark shares one solver per scheme and smoother, built on first use; a few cycles
+// first, so the figures are of a developing flow rather than of the uniform start.
+SteadySolver& solver(int scheme, int smoother) {
+  static std::unique_ptr<SteadySolver> solvers[2][2];
+  std::unique_ptr<SteadySolver>& s = solvers[scheme][smoother];
+  if (!s) {
     const double before = resident_megabytes();
-    CaseSpec spec = paper_case(scheme);
+    CaseSpec spec = paper_case(scheme, smoother);
     spec.steady.max_cycles = 3;
-    solvers[scheme] = std::make_unique<SteadySolver>(spec);
-    solvers[scheme]->solve();
-    std::printf("solver memory (%s): %.0f MB peak resident growth, %.0f bytes per cell\n",
+    s = std::make_unique<SteadySolver>(spec);
+    s->solve();
+    std::printf("solver memory (%s, %s): %.0f MB peak resident growth, %.0f bytes per cell\n",
                 scheme == 0 ? "jst" : "roe-muscl",
+                smoother == 0 ? "rk5" : "lu-sgs",
                 resident_megabytes() - before,
                 (resident_megabytes() - before) * 1024.0 * 1024.0 / kCells);
   }
-  return *solvers[scheme];
+  return *s;
 }
 
 // Microseconds per cell per iteration, measured around the timed loop (wall clock).
@@ -63,26 +67,26 @@ void time_per_cell(benchmark::State& state, Step&& step) {
 void BM_PaperWCycle(benchmark::State& state) {
   const int scheme = static_cast<int>(state.range(0));
   omp_set_num_threads(static_cast<int>(state.range(1)));
-  SteadySolver& s = solver(scheme);
+  SteadySolver& s = solver(scheme, static_cast<int>(state.range(2)));
   time_per_cell(state, [&] { return s.cycle_once(); });
   state.counters["levels"] = s.levels();
 }
 BENCHMARK(BM_PaperWCycle)
-    ->ArgsProduct({{0, 1}, {1, 2}})
-    ->ArgNames({"scheme", "threads"})
+    ->ArgsProduct({{0, 1}, {1, 2}, {0, 1}})
+    ->ArgNames({"scheme", "threads", "smoother"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(4)
     ->UseRealTime();
 
-void BM_PaperRk5Step(benchmark::State& state) {
+void BM_PaperFineStep(benchmark::State& state) {
   const int scheme = static_cast<int>(state.range(0));
   omp_set_num_threads(static_cast<int>(state.range(1)));
-  SteadySolver& s = solver(scheme);
+  SteadySolver& s = solver(scheme, static_cast<int>(state.range(2)));
   time_per_cell(state, [&] { return s.fine_step_once(); });
 }
-BENCHMARK(BM_PaperRk5Step)
-    ->ArgsProduct({{0, 1}, {1, 2}})
-    ->ArgNames({"scheme", "threads"})
+BENCHMARK(BM_PaperFineStep)
+    ->ArgsProduct({{0, 1}, {1, 2}, {0, 1}})
+    ->ArgNames({"scheme", "threads", "smoother"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(4)
     ->UseRealTime();

@@ -26,9 +26,11 @@ struct FlowLevel {
 
   Field<Cons> U;
   Field<Prim> W;
-  Array3<Cons> U0;       // the state at the start of the RK step
-  Array3<Cons> Q;        // convective residual; after an RK stage, the total (smoothed) residual
-  Array3<Cons> D;        // dissipative residual, blended across the RK stages
+  Array3<Cons> U0;  // the state at the start of the RK step (see D)
+  Array3<Cons> Q;   // convective residual; after an RK stage, the total (smoothed) residual
+  // Dissipative residual, blended across the RK stages. D and U0 are RK5's work arrays, allocated
+  // by its first step: a level that LU-SGS smooths never needs them.
+  Array3<Cons> D;
   Array3<Cons> forcing;  // multigrid forcing P; empty (zero) on the finest level
   Array3<Vec3> phi;      // scaled spectral radii (i, j, k) of each cell, for the dissipation
   Array3<double> dt_over_volume;  // local pseudo time step / V

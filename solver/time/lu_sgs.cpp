@@ -91,12 +91,25 @@ double lu_sgs_step(flow::FlowLevel& L, const LuSgs& settings) {
     return coupling(L.U(i, j, k), L.W(i, j, k), L.Q(i, j, k).q, S, speed, omega, L.gas);
   };
 
+  // The block's inner connections through its ghosts, the O closure (j = nj - 1 to 0) and the
+  // wake cut (k = 0 to the partner column), are lower or upper by the cells' order like any other.
+  const bool periodic = L.bc.j == bc::Side::kPeriodic;
+  const auto cut_partner = [&](int i, int j) {
+    const bool cut = L.bc.k_min == bc::Side::kBody && g.topology.is_cut_face(i, j);
+    return cut ? g.topology.cut_partner_cell_j(j) : -1;
+  };
+
   // Q: -R* becomes dU* (forward), then dU (backward), in place.
   wavefronts(ni, nj, nk, true, [&](int i, int j, int k) {
     Vec5 rhs = -L.Q(i, j, k).q;
     if (i > 0) rhs -= neighbour(i - 1, j, k, -m.face_i(i, j, k), -g.speed_i(i, j, k));
     if (j > 0) rhs -= neighbour(i, j - 1, k, -m.face_j(i, j, k), -g.speed_j(i, j, k));
     if (k > 0) rhs -= neighbour(i, j, k - 1, -m.face_k(i, j, k), -g.speed_k(i, j, k));
+    if (periodic && j == nj - 1) rhs -= neighbour(i, 0, k, m.face_j(i, nj, k), g.speed_j(i, nj, k));
+    if (k == 0) {
+      const int p = cut_partner(i, j);
+      if (p >= 0 && p < j) rhs -= neighbour(i, p, 0, -m.face_k(i, j, 0), -g.speed_k(i, j, 0));
+    }
     L.Q(i, j, k).q = rhs / diagonal(i, j, k);
   });
   wavefronts(ni, nj, nk, false, [&](int i, int j, int k) {
@@ -104,6 +117,12 @@ double lu_sgs_step(flow::FlowLevel& L, const LuSgs& settings) {
     if (i < ni - 1) upper += neighbour(i + 1, j, k, m.face_i(i + 1, j, k), g.speed_i(i + 1, j, k));
     if (j < nj - 1) upper += neighbour(i, j + 1, k, m.face_j(i, j + 1, k), g.speed_j(i, j + 1, k));
     if (k < nk - 1) upper += neighbour(i, j, k + 1, m.face_k(i, j, k + 1), g.speed_k(i, j, k + 1));
+    if (periodic && j == 0)
+      upper += neighbour(i, nj - 1, k, -m.face_j(i, 0, k), -g.speed_j(i, 0, k));
+    if (k == 0) {
+      const int p = cut_partner(i, j);
+      if (p > j) upper += neighbour(i, p, 0, -m.face_k(i, j, 0), -g.speed_k(i, j, 0));
+    }
     L.Q(i, j, k).q -= upper / diagonal(i, j, k);
   });
 

@@ -9,8 +9,9 @@
 // is solved approximately by one symmetric Gauss-Seidel pass: a forward sweep over the cells in
 // increasing index order, using the lower neighbours' new increments, then a backward sweep
 // using the upper ones'. dF_n is the flux difference F(U_n + dU_n) - F(U_n), so no Jacobian is
-// ever formed. Neighbours across the block's boundaries (ghost cells: far field, wall, wake cut,
-// O closure, apex) are explicit, their increment zero; their faces still add to the diagonal.
+// ever formed. The O closure and the wake cut couple their cells like any inner face; across the
+// far field and the wall the ghost's increment is zero (explicit), though the face still adds to
+// the diagonal. The apex line's faces are collapsed and carry nothing.
 //
 // The right-hand side is the full residual of the scheme (JST or Roe-MUSCL, with the multigrid
 // forcing and the physical-time terms), so the converged state is the scheme's; the implicit

@@ -66,10 +66,6 @@ Multigrid::Multigrid(flow::FlowLevel fine,
                      const MultigridOptions& options,
                      const PseudoTime& pseudo_time)
     : options_(options), pseudo_time_(pseudo_time) {
-  if (numerics.smoother == SmootherKind::kLuSgs) {
-    lu_sgs_ = LuSgs{numerics.lu_sgs.cfl, numerics.lu_sgs.omega};
-    lu_sgs_coarse_ = numerics.scheme == SchemeKind::kRoeMuscl;
-  }
   const double eps = smoothing_of(numerics);
   levels_.push_back(std::move(fine));
   smoothers_.push_back(smoother_for(levels_.front(), eps));
@@ -88,9 +84,13 @@ Multigrid::Multigrid(flow::FlowLevel fine,
                              grid::prolongation_weights(plan.j, periodic),
                              grid::prolongation_weights(plan.k, false)});
     plans_.push_back(std::move(plan));
-    restricted_.push_back(coarse.U0);
+    restricted_.emplace_back(coarse.block.ci(), coarse.block.cj(), coarse.block.ck(), Cons());
     smoothers_.push_back(smoother_for(coarse, eps));
     levels_.push_back(std::move(coarse));
+  }
+  if (numerics.smoother == SmootherKind::kLuSgs) {
+    lu_sgs_ = LuSgs{numerics.lu_sgs.cfl, numerics.lu_sgs.omega};
+    lu_sgs_coarse_ = numerics.scheme == SchemeKind::kRoeMuscl;
   }
 }
 
@@ -139,8 +139,10 @@ double Multigrid::cycle() {
 
 double Multigrid::fine_step() { return smooth(0); }
 
+bool Multigrid::lu_sgs_on(int l) const { return lu_sgs_ && (l == 0 || lu_sgs_coarse_); }
+
 double Multigrid::smooth(int l) {
-  if (lu_sgs_ && (l == 0 || lu_sgs_coarse_)) return lu_sgs_step(levels_[l], *lu_sgs_);
+  if (lu_sgs_on(l)) return lu_sgs_step(levels_[l], *lu_sgs_);
   return rk5_step(levels_[l], smoothers_[l], pseudo_time_);
 }
 

@@ -78,6 +78,7 @@ class Multigrid {
 
   // One pseudo-time step of level l: LU-SGS where it is chosen and suits the level, else RK5.
   double smooth(int l);
+  bool lu_sgs_on(int l) const;
 
   MultigridOptions options_;
   PseudoTime pseudo_time_;

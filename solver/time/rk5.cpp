@@ -48,6 +48,10 @@ double rk5_step(flow::FlowLevel& L, const ResidualSmoother& smoother, const Pseu
   const int nj = L.block.cj();
   const int nk = L.block.ck();
   std::vector<double> plane_sums(nk, 0.0);
+  if (L.U0.empty()) {
+    L.U0 = Array3<Cons>(ni, nj, nk, Cons());
+    L.D = Array3<Cons>(ni, nj, nk, Cons());
+  }
   refresh(L);  // U may have changed since the last step (a multigrid correction, a new level)
   for (int s = 0; s < 5; ++s) {
     if (s == 0) flow::update_time_step(L, pt.cfl);

@@ -295,12 +295,13 @@ TEST_P(Conservation, CellResidualsSumToTheBoundaryFlux) {
   bc::update_primitives_and_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);
   update_time_step(L, numerics.cfl);
   convective_residual(L);
-  dissipative_residual(L, L.D);
+  Array3<Cons> D(ni, nj, nk, Cons());
+  dissipative_residual(L, D);
 
   Vec5 total = Vec5::Zero();
   for (int k = 0; k < nk; ++k) {
     for (int j = 0; j < nj; ++j) {
-      for (int i = 0; i < ni; ++i) total += L.Q(i, j, k).q - L.D(i, j, k).q;
+      for (int i = 0; i < ni; ++i) total += L.Q(i, j, k).q - D(i, j, k).q;
     }
   }
 
