@@ -5,7 +5,8 @@
 # checkpoint, the checkpoint share, the inner cycles and cost per step, and the roll history's
 # landmarks (phi at tau = 160, 290, 390, the peak after the first ramp, the end), as a markdown
 # table, and a plot of all histories. Usage: bench/run_paper_schedule.sh [PRESET ...]
-# (default: coarse medium); OMP_NUM_THREADS sets the threads; results go to out/bench/run/.
+# (default: coarse medium); OMP_NUM_THREADS sets the threads; SET="path=value ..." changes the
+# cases (e.g. SET=numerics.smoother=lu-sgs); results go to out/bench/run/.
 set -euo pipefail
 # shellcheck source=bench/bench_common.sh
 source "$(dirname "$0")/bench_common.sh"
@@ -13,11 +14,13 @@ bench_setup out/bench/run coarse medium -- "$@"
 
 echo "| grid | wall [s] | first checkpoint [s] | checkpoint share | inner cycles per step | us per cell per step | phi(160) | phi(290) | phi(390) | peak after first ramp | final phi, C_l |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
+overrides=()
+for setting in ${SET:-}; do overrides+=(--set "$setting"); done
 plots=()
 for preset in "${presets[@]}"; do
   dir="$out/$preset"
   rm -rf "$dir"
-  "$rollsim" run "studies/cases/$preset.json" --dir "$dir" >"$dir.log"
+  "$rollsim" run "studies/cases/$preset.json" --dir "$dir" "${overrides[@]}" >"$dir.log"
   plots+=("$dir=$preset")
   tail -n 1 "$dir.log" | /usr/bin/python3 -c '
 import csv, json, sys

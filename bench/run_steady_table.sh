@@ -3,22 +3,23 @@
 # Whole-run figures of the steady solver: for each grid preset and attitude, converge 6 orders
 # from the free stream and print C_L, C_D, C_l, the breakdown positions, the cycles and wall time
 # to 4 and 6 orders, as a markdown table. Usage: bench/run_steady_table.sh [PRESET ...]
-# (default: medium paper); OMP_NUM_THREADS sets the threads, SCHEME the scheme (default jst);
-# results go to out/bench/steady/.
+# (default: medium paper); OMP_NUM_THREADS sets the threads, SCHEME the scheme (default jst),
+# SMOOTHER the pseudo-time smoother (default rk5); results go to out/bench/steady/.
 set -euo pipefail
 # shellcheck source=bench/bench_common.sh
 source "$(dirname "$0")/bench_common.sh"
 bench_setup out/bench/steady medium paper -- "$@"
 scheme=${SCHEME:-jst}
+smoother=${SMOOTHER:-rk5}
 
-echo "| grid | scheme | phi | delta | C_L | C_D | C_l | breakdown port | breakdown starboard | cycles to 4 / 6 orders | wall to 4 / 6 orders [s] |"
+echo "| grid | scheme, smoother | phi | delta | C_L | C_D | C_l | breakdown port | breakdown starboard | cycles to 4 / 6 orders | wall to 4 / 6 orders [s] |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for preset in "${presets[@]}"; do
   for attitude in "0 0" "10 0" "-10 0" "20 0" "0 5"; do
     set -- $attitude
-    dir="$out/${preset}_${scheme}_phi$1_delta$2"
-    "$rollsim" steady --preset "$preset" --scheme "$scheme" --phi "$1" --delta "$2" \
-      --cycles 3000 --out "$dir" >"$dir.log"
+    dir="$out/${preset}_${scheme}_${smoother}_phi$1_delta$2"
+    "$rollsim" steady --preset "$preset" --scheme "$scheme" --smoother "$smoother" --phi "$1" \
+      --delta "$2" --cycles 3000 --out "$dir" >"$dir.log"
     tail -n 1 "$dir.log" | /usr/bin/python3 -c '
 import csv, json, math, sys
 r = json.loads(sys.stdin.read())
@@ -40,6 +41,6 @@ def x(v):
 print("| %s | %s | %g | %g | %.4f | %.4f | %+.5f | %s | %s | %s / %s | %s / %s |" % (
     sys.argv[2], sys.argv[3], r["phi_deg"], r["delta_deg"], r["CL"], r["CD"], r["Cl"],
     x(r["breakdown_port_x"]), x(r["breakdown_starboard_x"]), fmt(c4), fmt(c6), wall(c4), wall(c6)))
-' "$dir" "$preset" "$scheme"
+' "$dir" "$preset" "$scheme, $smoother"
   done
 done

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "app/case_file.hpp"
 #include "case/case_json.hpp"
@@ -32,8 +33,10 @@ struct SteadyOptions {
   std::optional<double> phi_deg;
   std::optional<double> delta_deg;
   std::optional<std::string> scheme;
+  std::optional<std::string> smoother;
   std::optional<double> vis4;
   std::optional<int> cycles;
+  std::vector<std::string> overrides;
   std::string out;
 };
 
@@ -45,8 +48,10 @@ CaseSpec resolve_case(const SteadyOptions& o) {
   if (o.phi_deg) set_path(j, "steady.phi_deg", *o.phi_deg);
   if (o.delta_deg) set_path(j, "steady.delta_deg", *o.delta_deg);
   if (o.scheme) set_path(j, "numerics.scheme", *o.scheme);
+  if (o.smoother) set_path(j, "numerics.smoother", *o.smoother);
   if (o.vis4) set_path(j, "numerics.dissipation.vis4", *o.vis4);
   if (o.cycles) set_path(j, "steady.max_cycles", *o.cycles);
+  apply_overrides(j, o.overrides);
   return parse_case(j);
 }
 
@@ -185,8 +190,10 @@ void add_steady_command(CLI::App& app) {
   cmd->add_option("--phi", options->phi_deg, "steady.phi_deg: roll angle [deg]");
   cmd->add_option("--delta", options->delta_deg, "steady.delta_deg: elevon deflection [deg]");
   cmd->add_option("--scheme", options->scheme, "numerics.scheme: jst | roe-muscl");
+  cmd->add_option("--smoother", options->smoother, "numerics.smoother: rk5 | lu-sgs");
   cmd->add_option("--vis4", options->vis4, "numerics.dissipation.vis4");
   cmd->add_option("--cycles", options->cycles, "steady.max_cycles");
+  cmd->add_option("--set", options->overrides, "override a case value: path=value (repeatable)");
   cmd->add_option(
       "--out", options->out, "directory for solution.h5, surface_cp.vtk, convergence.csv");
   cmd->callback([options] {

@@ -62,4 +62,21 @@ if "$rollsim" steady --preset tiny --vis4 -1 >"$dir/stdout" 2>"$dir/stderr"; the
   fail "vis4 = -1 was accepted"
 fi
 grep -q "numerics.dissipation.vis4" "$dir/stderr" || fail "error does not name the path: $(cat "$dir/stderr")"
+
+# 5. The smoother flag and a generic override reach the resolved case; a bad smoother is refused.
+"$rollsim" steady --preset tiny --smoother lu-sgs --set numerics.lu_sgs.omega=1.5 --cycles 10 \
+  --out "$dir/lu" >"$dir/stdout" 2>"$dir/stderr" ||
+  { cat "$dir/stderr" >&2; fail "rollsim steady --smoother lu-sgs exited with $?"; }
+/usr/bin/python3 - "$dir/lu/solution.h5" <<'PY' || fail "the LU-SGS case is not the resolved one"
+import json, sys
+import h5py
+with h5py.File(sys.argv[1], "r") as f:
+    numerics = json.loads(f.attrs["case"])["numerics"]
+    assert numerics["smoother"] == "lu-sgs", numerics
+    assert numerics["lu_sgs"]["omega"] == 1.5, numerics
+PY
+if "$rollsim" steady --preset tiny --smoother sor >"$dir/stdout" 2>"$dir/stderr"; then
+  fail "smoother sor was accepted"
+fi
+grep -q "numerics.smoother" "$dir/stderr" || fail "error does not name the path: $(cat "$dir/stderr")"
 echo "steady cli: ok"
