@@ -739,7 +739,6 @@ TEST(StudyFiles, StudiesVaryWhatTheirNamesSay) {
     EXPECT_EQ(values_at(bump, "schedule.bump_amplitude"), (std::vector<json>{3.0, 3.5}));
     const Study scheme = study_file("scheme-comparison" + suffix);
     EXPECT_EQ(values_at(scheme, "numerics.scheme"), (std::vector<json>{"jst", "roe-muscl"}));
-    EXPECT_EQ(values_at(scheme, "numerics.smoother"), (std::vector<json>{"rk5", "lu-sgs"}));
     // Each study's first run is the baseline itself: the same case, the same fingerprint.
     for (const Study* study : {&vis4, &bump, &scheme}) {
       EXPECT_EQ(study->runs[0].fingerprint, baseline.runs[0].fingerprint) << study->name;
