@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Whole-run figures of the coupled solver: the paper schedule to tau = 400
-# (studies/cases/PRESET.json) for each preset, with the wall time, the time to the first
-# checkpoint, the checkpoint share, the inner cycles and cost per step, and the roll history's
-# landmarks (phi at tau = 160, 290, 390, the peak after the first ramp, the end), as a markdown
-# table, and a plot of all histories. Usage: bench/run_paper_schedule.sh [PRESET ...]
+# Whole-run figures of the coupled solver: the paper schedule to tau = 400 of each case
+# studies/cases/CASE.json (coarse, medium, paper, paper-lu-sgs), with the wall time, the time to
+# the first checkpoint, the checkpoint share, the inner cycles and cost per step, and the roll
+# history's landmarks (phi at tau = 160, 290, 390, the peak after the first ramp, the end), as a
+# markdown table, and a plot of all histories. Usage: bench/run_paper_schedule.sh [CASE ...]
 # (default: coarse medium); OMP_NUM_THREADS sets the threads; SET="path=value ..." changes the
 # cases (e.g. SET=numerics.smoother=lu-sgs); results go to out/bench/run/.
 set -euo pipefail

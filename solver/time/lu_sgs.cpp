@@ -78,9 +78,7 @@ double lu_sgs_step(flow::FlowLevel& L, const LuSgs& settings) {
       }
     }
   }
-  double sum = 0.0;
-  for (double s : plane_sums) sum += s;
-  const double rms = std::sqrt(sum / (static_cast<double>(ni) * nj * nk));
+  const double rms = rms_of_planes(L, plane_sums);
 
   // V / dt + omega (lambda_i + lambda_j + lambda_k) + c_new V / dtau.
   const auto diagonal = [&](int i, int j, int k) {

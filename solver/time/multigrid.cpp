@@ -66,9 +66,17 @@ Multigrid::Multigrid(flow::FlowLevel fine,
                      const MultigridOptions& options,
                      const PseudoTime& pseudo_time)
     : options_(options), pseudo_time_(pseudo_time) {
+  if (numerics.smoother == SmootherKind::kLuSgs) {
+    lu_sgs_ = LuSgs{numerics.lu_sgs.cfl, numerics.lu_sgs.omega};
+    lu_sgs_coarse_ = numerics.scheme == SchemeKind::kRoeMuscl;
+  }
   const double eps = smoothing_of(numerics);
+  // RK5's residual smoothing, on the levels it smooths.
+  const auto rk5_smoother = [&](const flow::FlowLevel& L, int l) {
+    return lu_sgs_on(l) ? ResidualSmoother() : smoother_for(L, eps);
+  };
   levels_.push_back(std::move(fine));
-  smoothers_.push_back(smoother_for(levels_.front(), eps));
+  smoothers_.push_back(rk5_smoother(levels_.front(), 0));
   restricted_.emplace_back();
   while (static_cast<int>(levels_.size()) < options.levels) {
     const flow::FlowLevel& f = levels_.back();
@@ -85,12 +93,8 @@ Multigrid::Multigrid(flow::FlowLevel fine,
                              grid::prolongation_weights(plan.k, false)});
     plans_.push_back(std::move(plan));
     restricted_.emplace_back(coarse.block.ci(), coarse.block.cj(), coarse.block.ck(), Cons());
-    smoothers_.push_back(smoother_for(coarse, eps));
+    smoothers_.push_back(rk5_smoother(coarse, l));
     levels_.push_back(std::move(coarse));
-  }
-  if (numerics.smoother == SmootherKind::kLuSgs) {
-    lu_sgs_ = LuSgs{numerics.lu_sgs.cfl, numerics.lu_sgs.omega};
-    lu_sgs_coarse_ = numerics.scheme == SchemeKind::kRoeMuscl;
   }
 }
 

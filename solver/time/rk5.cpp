@@ -26,14 +26,13 @@ Vec5 unsteady_residual(const flow::FlowLevel& L, int i, int j, int k, const Vec5
   return r;
 }
 
-// sqrt(sum over cells of (R_rho / V)^2 / cells) from the sums of each k plane, added in order.
+}  // namespace
+
 double rms_of_planes(const flow::FlowLevel& L, const std::vector<double>& plane_sums) {
   double sum = 0.0;
   for (double s : plane_sums) sum += s;
   return std::sqrt(sum / (static_cast<double>(L.block.ci()) * L.block.cj() * L.block.ck()));
 }
-
-}  // namespace
 
 void full_residual(flow::FlowLevel& L, double cfl) {
   refresh(L);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "flow/flow_level.hpp"
 #include "time/residual_smoothing.hpp"
@@ -40,5 +41,9 @@ double rk5_step(flow::FlowLevel& level, const ResidualSmoother& smoother, const 
 // R = Q - D + P (+ the physical-time term) of the level at its current U (ghosts and time step
 // refreshed), into level.Q.
 void full_residual(flow::FlowLevel& level, double cfl);
+
+// sqrt(sum over cells of (R_rho / V)^2 / cells) of the level from the sums of each k plane,
+// added in plane order (the same for any number of threads).
+double rms_of_planes(const flow::FlowLevel& level, const std::vector<double>& plane_sums);
 
 }  // namespace rollsim::time

@@ -595,14 +595,37 @@ TEST(StudyCases, EveryBundledCaseParses) {
     std::ifstream in(entry.path());
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const CaseSpec spec = parse_case_text(text);
-    EXPECT_EQ(spec.grid.preset, entry.path().stem().string());
+    const std::string stem = entry.path().stem().string();
+    EXPECT_EQ(spec.grid.preset, stem.substr(0, stem.find('-')));
     EXPECT_EQ(spec.schedule.preset, "paper");
     EXPECT_EQ(spec.numerics.dissipation.vis4, 2.0);
     EXPECT_EQ(spec.motion.coupling, CouplingKind::kTrapezoidal);
     EXPECT_EQ(spec.time.tau_end, 400.0);
     ++files;
   }
-  EXPECT_EQ(files, 3);
+  EXPECT_EQ(files, 4);
+}
+
+CaseSpec bundled_case(const std::string& name) {
+  std::ifstream in(std::filesystem::path(ROLLSIM_SOURCE_DIR) / "studies/cases" / (name + ".json"));
+  return parse_case_text(
+      std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+}
+
+// The LU-SGS variant of the paper case is the paper case with the implicit smoother and inner
+// criteria of residual drop (its C_l settles long before its flow does), nothing else.
+TEST(StudyCases, TheLuSgsPaperCaseDiffersOnlyInTheSmootherAndTheInnerCriteria) {
+  CaseSpec lu_sgs = bundled_case("paper-lu-sgs");
+  const CaseSpec paper = bundled_case("paper");
+  EXPECT_EQ(lu_sgs.numerics.smoother, SmootherKind::kLuSgs);
+  EXPECT_EQ(lu_sgs.time.inner_residual_drop, 1.4);
+  EXPECT_LT(lu_sgs.time.inner_cl_change, paper.time.inner_cl_change);
+  lu_sgs.name = paper.name;
+  lu_sgs.numerics.smoother = paper.numerics.smoother;
+  lu_sgs.time.inner_max_cycles = paper.time.inner_max_cycles;
+  lu_sgs.time.inner_residual_drop = paper.time.inner_residual_drop;
+  lu_sgs.time.inner_cl_change = paper.time.inner_cl_change;
+  EXPECT_EQ(to_json(lu_sgs), to_json(paper));
 }
 
 }  // namespace
