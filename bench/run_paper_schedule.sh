@@ -12,16 +12,16 @@ set -euo pipefail
 source "$(dirname "$0")/bench_common.sh"
 bench_setup out/bench/run coarse medium -- "$@"
 
-echo "| grid | wall [s] | first checkpoint [s] | checkpoint share | inner cycles per step | us per cell per step | phi(160) | phi(290) | phi(390) | peak after first ramp | final phi, C_l |"
+echo "| case | wall [s] | first checkpoint [s] | checkpoint share | inner cycles per step | us per cell per step | phi(160) | phi(290) | phi(390) | peak after first ramp | final phi, C_l |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 overrides=()
 for setting in ${SET:-}; do overrides+=(--set "$setting"); done
 plots=()
-for preset in "${presets[@]}"; do
-  dir="$out/$preset"
+for case_name in "${presets[@]}"; do
+  dir="$out/$case_name"
   rm -rf "$dir"
-  "$rollsim" run "studies/cases/$preset.json" --dir "$dir" "${overrides[@]}" >"$dir.log"
-  plots+=("$dir=$preset")
+  "$rollsim" run "studies/cases/$case_name.json" --dir "$dir" "${overrides[@]}" >"$dir.log"
+  plots+=("$dir=$case_name")
   tail -n 1 "$dir.log" | /usr/bin/python3 -c '
 import csv, json, sys
 s = json.loads(sys.stdin.read())
@@ -36,7 +36,7 @@ print("| %s | %.0f | %.1f | %.2f %% | %.1f | %.1f | %+.2f | %+.2f | %+.2f | %+.2
     sys.argv[2], s["wall_s"], s["first_checkpoint_s"], 100 * s["checkpoint_share"],
     s["inner_cycles_per_step"], s["us_per_cell_step"], at(160), at(290), at(390),
     phi[peak], tau[peak], s["phi_deg"], s["Cl"]))
-' "$dir" "$preset"
+' "$dir" "$case_name"
 done
 /usr/bin/python3 scripts/plot_history.py "$out/roll_history.png" "${plots[@]}" >/dev/null
 echo

@@ -585,6 +585,11 @@ TEST_F(CaseSchema, HasTheParsersRanges) {
 namespace rollsim {
 namespace {
 
+std::string read_text_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 // The bundled case files are cases: they parse, and they say what their names promise.
 TEST(StudyCases, EveryBundledCaseParses) {
   const std::filesystem::path dir = std::filesystem::path(ROLLSIM_SOURCE_DIR) / "studies/cases";
@@ -592,9 +597,7 @@ TEST(StudyCases, EveryBundledCaseParses) {
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".json") continue;
     SCOPED_TRACE(entry.path().string());
-    std::ifstream in(entry.path());
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const CaseSpec spec = parse_case_text(text);
+    const CaseSpec spec = parse_case_text(read_text_file(entry.path()));
     const std::string stem = entry.path().stem().string();
     EXPECT_EQ(spec.grid.preset, stem.substr(0, stem.find('-')));
     EXPECT_EQ(spec.schedule.preset, "paper");
@@ -607,9 +610,8 @@ TEST(StudyCases, EveryBundledCaseParses) {
 }
 
 CaseSpec bundled_case(const std::string& name) {
-  std::ifstream in(std::filesystem::path(ROLLSIM_SOURCE_DIR) / "studies/cases" / (name + ".json"));
-  return parse_case_text(
-      std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  return parse_case_text(read_text_file(std::filesystem::path(ROLLSIM_SOURCE_DIR) /
+                                        "studies/cases" / (name + ".json")));
 }
 
 // The LU-SGS variant of the paper case is the paper case with the implicit smoother and inner
