@@ -167,4 +167,32 @@ inline Cons euler_flux(const Prim& w, const Vec3& area, double grid_normal_speed
   return Cons(rho * V_rel, rho * V_rel * vel + p * area, rho_E * V_rel + p * V);
 }
 
+// A dU, with A = d(euler_flux)/dU the flux Jacobian through S at the state U (W its primitive
+// form), from the differentials of V = u . S and p, without forming A:
+//   rho dV = dm . S - V drho,   dp = (gamma - 1) (d(rho E) - u . dm + |u|^2 / 2 drho),
+//   A dU = (rho dV + V_rel drho, V_rel dm + rho dV u + dp S,
+//           V_rel d(rho E) + (rho E + p) dV + V dp).
+// Its divisions do not involve dU, so a chain of dependent increments (LU-SGS's sweeps) runs
+// through multiplications and additions only.
+inline Vec5 euler_flux_differential(const Cons& u,
+                                    const Prim& w,
+                                    const Vec5& du,
+                                    const Vec3& area,
+                                    double grid_normal_speed,
+                                    const Gas& gas) {
+  const double rho = w.rho();
+  const double p = w.p();
+  const Vec3 vel = w.velocity();
+  const double V = vel.dot(area);
+  const double V_rel = V - grid_normal_speed;
+  const Vec3 dm = du.segment<3>(1);
+  const double rho_dV = dm.dot(area) - V * du[0];
+  const double dp = (gas.gamma - 1.0) * (du[4] - vel.dot(dm) + 0.5 * vel.squaredNorm() * du[0]);
+  Vec5 dF;
+  dF[0] = rho_dV + V_rel * du[0];
+  dF.segment<3>(1) = V_rel * dm + rho_dV * vel + dp * area;
+  dF[4] = V_rel * du[4] + ((u.rho_E() + p) / rho) * rho_dV + V * dp;
+  return dF;
+}
+
 }  // namespace rollsim

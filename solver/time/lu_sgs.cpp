@@ -11,9 +11,9 @@
 namespace rollsim::time {
 namespace {
 
-// The neighbour's term (dF . S - omega lambda dU) / 2 of the implicit operator: neighbour state
+// The neighbour's term (A dU - omega lambda dU) / 2 of the implicit operator: neighbour state
 // (U, W) with increment dU, face S outward from the cell being updated and moving with
-// g = x_t . S, dF = F(U + dU) - F(U) and lambda its spectral radius through S. Zero across a
+// g = x_t . S, A the Jacobian of its flux through S and lambda its spectral radius. Zero across a
 // collapsed face.
 Vec5 coupling(const Cons& u,
               const Prim& w,
@@ -23,9 +23,8 @@ Vec5 coupling(const Cons& u,
               double omega,
               const Gas& gas) {
   if (S.isZero(0.0)) return Vec5::Zero();
-  const Vec5 dF =
-      euler_flux(to_prim(Cons(Vec5(u.q + du)), gas), S, g, gas).q - euler_flux(w, S, g, gas).q;
-  return 0.5 * (dF - (omega * spectral_radius(w, S, g, gas)) * du);
+  return 0.5 * (euler_flux_differential(u, w, du, S, g, gas) -
+                (omega * spectral_radius(w, S, g, gas)) * du);
 }
 
 // A wavefront's cells cost about as much as a residual's each; shared from this many on, the
@@ -108,7 +107,7 @@ double lu_sgs_step(flow::FlowLevel& L, const LuSgs& settings) {
       const int p = cut_partner(i, j);
       if (p >= 0 && p < j) rhs -= neighbour(i, p, 0, -m.face_k(i, j, 0), -g.speed_k(i, j, 0));
     }
-    L.Q(i, j, k).q = rhs / diagonal(i, j, k);
+    L.Q(i, j, k).q = rhs * (1.0 / diagonal(i, j, k));
   });
   wavefronts(ni, nj, nk, false, [&](int i, int j, int k) {
     Vec5 upper = Vec5::Zero();
@@ -121,7 +120,7 @@ double lu_sgs_step(flow::FlowLevel& L, const LuSgs& settings) {
       const int p = cut_partner(i, j);
       if (p > j) upper += neighbour(i, p, 0, -m.face_k(i, j, 0), -g.speed_k(i, j, 0));
     }
-    L.Q(i, j, k).q -= upper / diagonal(i, j, k);
+    L.Q(i, j, k).q -= upper * (1.0 / diagonal(i, j, k));
   });
 
   // A cell whose new state would not be physical keeps its old one (the start from the free

@@ -5,13 +5,16 @@
 //   (V / dt + c_new V / dtau) dU + dR/dU dU = -R*(U),
 //
 // with R linearised as a first-order flux of spectral-radius dissipation, so that each face
-// couples two cells through (dF_n . S - omega lambda_n dU_n) / 2 and the diagonal is a scalar,
+// couples two cells through (A_n dU_n - omega lambda_n dU_n) / 2 and the diagonal is a scalar,
 // is solved approximately by one symmetric Gauss-Seidel pass: a forward sweep over the cells in
 // increasing index order, using the lower neighbours' new increments, then a backward sweep
-// using the upper ones'. dF_n is the flux difference F(U_n + dU_n) - F(U_n), so no Jacobian is
-// ever formed. The O closure and the wake cut couple their cells like any inner face; across the
-// far field and the wall the ghost's increment is zero (explicit), though the face still adds to
-// the diagonal. The apex line's faces are collapsed and carry nothing.
+// using the upper ones'. A_n dU_n, the neighbour's flux Jacobian applied to its increment
+// (euler_flux_differential), lies on the chain of dependencies that orders a sweep cell after
+// cell, so it is formed without a division, and the diagonal is applied as its reciprocal,
+// computed off that chain: the divisions of a flux difference F(U_n + dU_n) - F(U_n) there made
+// the step 40 % dearer. The O closure and the wake cut couple their cells like any inner face;
+// across the far field and the wall the ghost's increment is zero (explicit), though the face
+// still adds to the diagonal. The apex line's faces are collapsed and carry nothing.
 //
 // The right-hand side is the full residual of the scheme (JST or Roe-MUSCL, with the multigrid
 // forcing and the physical-time terms), so the converged state is the scheme's; the implicit

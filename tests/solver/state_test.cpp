@@ -122,6 +122,41 @@ TEST(State, FaceMovingWithTheFlowCarriesOnlyPressure) {
   }
 }
 
+TEST(State, FluxDifferentialIsTheDerivativeOfTheFluxAlongTheIncrement) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> component(-1.0, 1.0);
+  const Gas gas;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Prim w = random_prim(rng);
+    const Cons u = to_cons(w, gas);
+    const Vec3 S = random_vector(rng);
+    const double g = component(rng);
+    Vec5 du;
+    for (int v = 0; v < 5; ++v) du[v] = 0.1 * component(rng) * u.q.cwiseAbs().maxCoeff();
+    // Central differences of the flux, exact for a quadratic, leave O(h^2).
+    const double h = 1e-5;
+    const Vec5 difference = (euler_flux(to_prim(Cons(Vec5(u.q + h * du)), gas), S, g, gas).q -
+                             euler_flux(to_prim(Cons(Vec5(u.q - h * du)), gas), S, g, gas).q) /
+                            (2.0 * h);
+    const Vec5 differential = euler_flux_differential(u, w, du, S, g, gas);
+    EXPECT_LT((differential - difference).norm(), 1e-7 * (1.0 + difference.norm())) << trial;
+  }
+}
+
+TEST(State, FluxDifferentialOfTheStateItselfIsTheFlux) {
+  // The flux is homogeneous of degree one in U (Euler's theorem): A(U) U = F(U).
+  std::mt19937 rng(6);
+  const Gas gas;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Prim w = random_prim(rng);
+    const Cons u = to_cons(w, gas);
+    const Vec3 S = random_vector(rng);
+    const Vec5 flux = euler_flux(w, S, 0.3, gas).q;
+    EXPECT_LT((euler_flux_differential(u, w, u.q, S, 0.3, gas) - flux).norm(), 1e-12 * flux.norm())
+        << trial;
+  }
+}
+
 TEST(State, SpectralRadiusUsesTheRelativeNormalVelocity) {
   const Gas gas;
   const Prim w(1.0, Vec3(2.0, 0.0, 0.0), 1.0 / 1.4);  // c = 1
