@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Flow state of a perfect gas: conservative Cons = (rho, rho u, rho v, rho w, rho E) and
 // primitive Prim = (rho, u, v, w, p), each five numbers with named accessors, the conversions
-// between them, and the physical Euler flux through a (possibly moving) face.
+// between them, and the physical Euler flux through a (possibly moving) face with its
+// differential (the flux Jacobian applied to an increment).
 //
 // Face convention used by every flux kernel: `area` is the face area vector S (|S| is the face
 // area, its direction the face normal) and `grid_normal_speed` is the face's grid velocity
