@@ -4,7 +4,7 @@
 // the wing rolls (trapezoidal coupling, the grid moved in every inner cycle), the inner cycles a
 // step needs, and the shares of grid motion and of forces in the step; and the cost of writing
 // one checkpoint. Arguments: grid preset (0 coarse, 1 medium, 2 paper), threads, pseudo-time
-// smoother (0 RK5, 1 LU-SGS).
+// smoother (0 RK5, 1 LU-SGS), inner start (0 from U^n, 1 extrapolated where that is better).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <tuple>
 #include <utility>
 
 #include "flow/simulation.hpp"
@@ -22,10 +23,11 @@ namespace {
 
 const char* const kPresets[] = {"coarse", "medium", "paper"};
 
-CaseSpec ramp_case(int preset, int smoother) {
+CaseSpec ramp_case(int preset, int smoother, int start) {
   CaseSpec spec;
   spec.grid.preset = kPresets[preset];
   spec.numerics.smoother = smoother == 0 ? SmootherKind::kRk5 : SmootherKind::kLuSgs;
+  spec.time.inner_start = start == 0 ? InnerStartKind::kPrevious : InnerStartKind::kExtrapolated;
   // A start converged as far as the flow at tau = 0 matters for the cost of a step.
   spec.steady.residual_drop = 3.0;
   spec.time.inner_residual_drop = 2.0;
@@ -37,12 +39,13 @@ CaseSpec ramp_case(int preset, int smoother) {
   return spec;
 }
 
-// One run per preset and smoother, started on first use and a few steps into the ramp.
-Simulation& simulation(int preset, int smoother = 0) {
-  static std::map<std::pair<int, int>, std::unique_ptr<Simulation>> runs;
-  auto& run = runs[{preset, smoother}];
+// One run per preset, smoother and inner start, started on first use and a few steps into the
+// ramp.
+Simulation& simulation(int preset, int smoother = 0, int start = 0) {
+  static std::map<std::tuple<int, int, int>, std::unique_ptr<Simulation>> runs;
+  auto& run = runs[{preset, smoother, start}];
   if (!run) {
-    run = std::make_unique<Simulation>(Simulation::start(ramp_case(preset, smoother)));
+    run = std::make_unique<Simulation>(Simulation::start(ramp_case(preset, smoother, start)));
     for (int n = 0; n < 4; ++n) run->physical_step();
   }
   return *run;
@@ -51,7 +54,8 @@ Simulation& simulation(int preset, int smoother = 0) {
 void BM_PhysicalStep(benchmark::State& state) {
   const int preset = static_cast<int>(state.range(0));
   omp_set_num_threads(static_cast<int>(state.range(1)));
-  Simulation& sim = simulation(preset, static_cast<int>(state.range(2)));
+  Simulation& sim =
+      simulation(preset, static_cast<int>(state.range(2)), static_cast<int>(state.range(3)));
   const StepCosts before = sim.costs();
   for (auto _ : state) benchmark::DoNotOptimize(sim.physical_step());
   const StepCosts& after = sim.costs();
@@ -67,8 +71,8 @@ void BM_PhysicalStep(benchmark::State& state) {
   state.counters["forces_share"] = (after.forces_s - before.forces_s) / step_s;
 }
 BENCHMARK(BM_PhysicalStep)
-    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}})
-    ->ArgNames({"preset", "threads", "smoother"})
+    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}, {0, 1}})
+    ->ArgNames({"preset", "threads", "smoother", "start"})
     ->Iterations(4)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

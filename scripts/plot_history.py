@@ -3,8 +3,8 @@
 """The roll history of one or more coupled runs (`rollsim run --dir DIR`), overlaid: phi(tau),
 C_l(tau) and the elevon schedule delta(tau), with the inner cycles each step used.
 
-Usage: scripts/plot_history.py OUT.png DIR[=LABEL] [DIR[=LABEL] ...]
-Reads DIR/history.csv only (no rollsim code).
+Usage: scripts/plot_history.py OUT.png DIR[=LABEL] [DIR[=LABEL] ...] [--tau FROM TO]
+Reads DIR/history.csv only (no rollsim code); --tau draws that stretch of time alone.
 """
 import argparse
 import csv
@@ -26,17 +26,23 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("out")
     parser.add_argument("runs", nargs="+", help="DIR or DIR=LABEL")
+    parser.add_argument("--tau", nargs=2, type=float, metavar=("FROM", "TO"),
+                        help="draw only FROM <= tau <= TO")
     args = parser.parse_args()
     fig, axes = plt.subplots(4, 1, figsize=(10, 11), sharex=True,
                              gridspec_kw={"height_ratios": [3, 2, 1, 1]})
     for run in args.runs:
         path, _, label = run.partition("=")
         h = read_history(path + "/history.csv")
+        if args.tau:
+            shown = (h["tau"] >= args.tau[0]) & (h["tau"] <= args.tau[1])
+            h = {key: values[shown] for key, values in h.items()}
         label = label or path
         axes[0].plot(h["tau"], h["phi_deg"], label=label)
         axes[1].plot(h["tau"], h["Cl"], label=label)
         axes[2].plot(h["tau"], h["delta_deg"], label=label)
-        axes[3].plot(h["tau"][1:], h["inner_cycles"][1:], ".", markersize=2, label=label)
+        steps = h["tau"] > 0.0  # row 0 is the steady start, whose cycles are not a step's
+        axes[3].plot(h["tau"][steps], h["inner_cycles"][steps], ".", markersize=2, label=label)
     axes[0].set_ylabel("roll angle phi [deg]")
     axes[1].set_ylabel("rolling moment C_l")
     axes[2].set_ylabel("elevon delta [deg]")

@@ -97,12 +97,17 @@ struct SteadySettings {        // case key: steady (one steady solution)
   bool operator==(const SteadySettings&) const = default;
 };
 
+// Where the inner cycles of a physical step start: from U^n, or from the linear extrapolation
+// 2 U^n - U^(n-1) where that lowers the residual of the step's equations.
+enum class InnerStartKind { kPrevious, kExtrapolated };  // case values "previous", "extrapolated"
+
 struct TimeSettings {                // case key: time (dual time stepping)
   double dtau = 0.5;                 // physical time step in convective units (tau = t u / c_r)
   double tau_end = 400.0;            // end of the run
   int inner_max_cycles = 30;         // pseudo-time cycles per physical step at most
   double inner_residual_drop = 2.0;  // orders of inner residual drop that end a step
   double inner_cl_change = 1e-5;     // ... or this change of C_l between cycles, whichever first
+  InnerStartKind inner_start = InnerStartKind::kPrevious;
 
   bool operator==(const TimeSettings&) const = default;
 };

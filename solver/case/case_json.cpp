@@ -91,6 +91,7 @@ void fields(ConstOr<TimeSettings> auto& s, auto&& field) {
   field("inner_max_cycles", s.inner_max_cycles);
   field("inner_residual_drop", s.inner_residual_drop);
   field("inner_cl_change", s.inner_cl_change);
+  field("inner_start", s.inner_start);
 }
 
 void fields(ConstOr<MotionSettings> auto& s, auto&& field) {
@@ -189,6 +190,8 @@ constexpr EnumName<SchemeKind> kSchemeNames[] = {{SchemeKind::kJst, "jst"},
                                                  {SchemeKind::kRoeMuscl, "roe-muscl"}};
 constexpr EnumName<SmootherKind> kSmootherNames[] = {{SmootherKind::kRk5, "rk5"},
                                                      {SmootherKind::kLuSgs, "lu-sgs"}};
+constexpr EnumName<InnerStartKind> kInnerStartNames[] = {
+    {InnerStartKind::kPrevious, "previous"}, {InnerStartKind::kExtrapolated, "extrapolated"}};
 constexpr EnumName<CycleKind> kCycleNames[] = {{CycleKind::kV, "V"}, {CycleKind::kW, "W"}};
 constexpr EnumName<CouplingKind> kCouplingNames[] = {
     {CouplingKind::kTransferMatrix, "transfer-matrix"},
@@ -211,6 +214,7 @@ constexpr EnumName<SegmentKind> kSegmentNames[] = {
 std::span<const EnumName<SchemeKind>> names_of(SchemeKind) { return kSchemeNames; }
 std::span<const EnumName<SmootherKind>> names_of(SmootherKind) { return kSmootherNames; }
 std::span<const EnumName<CycleKind>> names_of(CycleKind) { return kCycleNames; }
+std::span<const EnumName<InnerStartKind>> names_of(InnerStartKind) { return kInnerStartNames; }
 std::span<const EnumName<CouplingKind>> names_of(CouplingKind) { return kCouplingNames; }
 std::span<const EnumName<SegmentKind>> names_of(SegmentKind) { return kSegmentNames; }
 std::span<const EnumName<EngineKind>> names_of(EngineKind) { return kEngineNames; }

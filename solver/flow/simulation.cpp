@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "core/parallel.hpp"
 #include "flow/diverged.hpp"
 #include "flow/free_stream.hpp"
 
@@ -144,7 +145,8 @@ const StepRecord& Simulation::physical_step() {
                                          : dynamics::prescribed_state(spec_.motion, tau);
   GridPose pose{roll.phi, schedule_.delta_deg(tau)};
   move_grid(pose, bdf);
-  const InnerOutcome inner = converge_step(step, bdf, roll, pose);
+  const std::optional<double> residual_of_previous = choose_start();
+  const InnerOutcome inner = converge_step(step, bdf, roll, pose, residual_of_previous);
   const ForceCoefficients& f = inner.forces;
   if (integrator_ && !integrator_->strongly_coupled()) {
     roll = integrator_->update(state_.roll, f.Cl(), dtau);
@@ -172,10 +174,11 @@ const StepRecord& Simulation::physical_step() {
 Simulation::InnerOutcome Simulation::converge_step(int step,
                                                    const time::BackwardDifference& bdf,
                                                    dynamics::RollState& roll,
-                                                   GridPose& pose) {
+                                                   GridPose& pose,
+                                                   std::optional<double> reference) {
   const TimeSettings& t = spec_.time;
   InnerOutcome out;
-  double first = 0.0;
+  double first = reference.value_or(0.0);
   double cl_before = std::numeric_limits<double>::quiet_NaN();
   const bool strong = integrator_ && integrator_->strongly_coupled();
   const double dtau = t.dtau;
@@ -187,7 +190,7 @@ Simulation::InnerOutcome Simulation::converge_step(int step,
                      ": the inner residual is not finite at cycle " + std::to_string(out.cycles) +
                      " (lower time.dtau or numerics.cfl?)");
     }
-    if (out.cycles == 1) first = out.residual;
+    if (out.cycles == 1 && !reference) first = out.residual;
     out.forces = forces(pose);
     const double cl = out.forces.Cl();
     if (strong) roll = integrator_->update(state_.roll, cl, dtau);
@@ -203,6 +206,28 @@ Simulation::InnerOutcome Simulation::converge_step(int step,
       move_grid(pose, bdf);
     }
   }
+}
+
+std::optional<double> Simulation::choose_start() {
+  if (spec_.time.inner_start != InnerStartKind::kExtrapolated || state_.step == 0) {
+    return std::nullopt;
+  }
+  FlowLevel& fine = multigrid_->finest();
+  const double from_previous = multigrid_->fine_residual();
+  Array3<Cons> guess = state_.U;
+  const std::size_t n = guess.size();
+#pragma omp parallel for if (worth_threads(n))
+  for (std::size_t c = 0; c < n; ++c) {
+    const Cons extrapolated(Vec5(2.0 * state_.U.data()[c].q - state_.U_prev.data()[c].q));
+    if (admissible(extrapolated, fine.gas)) guess.data()[c] = extrapolated;
+  }
+  set_interior_state(fine, guess, "extrapolated start");
+  if (multigrid_->fine_residual() < from_previous) {
+    ++costs_.extrapolated_starts;
+  } else {
+    set_interior_state(fine, state_.U, "simulation state");
+  }
+  return from_previous;
 }
 
 void Simulation::move_grid(const GridPose& pose, const time::BackwardDifference& bdf) {

@@ -27,9 +27,10 @@ namespace rollsim::flow {
 struct StepCosts {
   int steps = 0;
   long inner_cycles = 0;
-  double step_s = 0.0;         // whole physical steps
-  double grid_motion_s = 0.0;  // placing the grid, metrics, swept volumes, coarse geometry
-  double forces_s = 0.0;       // force integration (every inner cycle) and breakdown detection
+  double step_s = 0.0;          // whole physical steps
+  double grid_motion_s = 0.0;   // placing the grid, metrics, swept volumes, coarse geometry
+  double forces_s = 0.0;        // force integration (every inner cycle) and breakdown detection
+  int extrapolated_starts = 0;  // steps whose inner cycles started from the extrapolation
 };
 
 class Simulation {
@@ -66,17 +67,25 @@ class Simulation {
     ForceCoefficients forces;  // of the last cycle
     int cycles = 0;
     double residual = 0.0;     // of the last cycle
-    double drop_orders = 0.0;  // log10(first / last residual)
+    double drop_orders = 0.0;  // log10(residual of U^n on the step's equations / last residual)
   };
 
   double tau_of(int step) const { return step * spec_.time.dtau; }
   // The pseudo-time cycles of step `step` on the grid at `pose`, until the inner residual has
   // dropped enough, C_l has settled, or the cycles run out; the strong couplings update `roll`
   // and move the grid (`pose`) after every cycle.
+  // The drop is measured from `reference` when given, else from the first cycle's residual (that
+  // of U^n either way).
   InnerOutcome converge_step(int step,
                              const time::BackwardDifference& bdf,
                              dynamics::RollState& roll,
-                             GridPose& pose);
+                             GridPose& pose,
+                             std::optional<double> reference);
+  // With time.inner_start extrapolated (and a level n - 1), the finest level starts the step
+  // from 2 U^n - U^(n-1), cell by cell where that is physical, if that lowers the residual of
+  // the step's equations below U^n's; returns U^n's residual, which the inner drop is then
+  // measured from, so that the step ends at the residual it would end at without it.
+  std::optional<double> choose_start();
   // Puts the finest level's grid at `pose` for the step from level n: nodes, metrics and the
   // face speeds of the GCL from the swept volumes; the coarse levels follow.
   void move_grid(const GridPose& pose, const time::BackwardDifference& bdf);

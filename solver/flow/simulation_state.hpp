@@ -35,7 +35,7 @@ struct StepRecord {
   double Cn = 0.0;
   int inner_cycles = 0;                         // pseudo-time cycles the step used
   double inner_residual = 0.0;                  // RMS density residual of its last cycle
-  double inner_drop_orders = 0.0;               // log10(first / last residual) within the step
+  double inner_drop_orders = 0.0;               // log10(residual of U^n / last residual)
   std::optional<double> breakdown_port_x;       // x / c_r, none over the wing
   std::optional<double> breakdown_starboard_x;  // x / c_r, none over the wing
 

@@ -59,6 +59,7 @@ class Level3Run final : public SteppedRun {
     const double cells = static_cast<double>(sim_.state().U.size());
     return {
         {"inner_cycles_per_step", c.steps > 0 ? double(c.inner_cycles) / c.steps : 0.0},
+        {"extrapolated_starts", c.extrapolated_starts},
         {"us_per_cell_step", c.steps > 0 ? 1e6 * c.step_s / c.steps / cells : 0.0},
         {"grid_motion_share", c.step_s > 0.0 ? c.grid_motion_s / c.step_s : 0.0},
         {"forces_share", c.step_s > 0.0 ? c.forces_s / c.step_s : 0.0},

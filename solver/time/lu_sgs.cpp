@@ -65,19 +65,7 @@ double lu_sgs_step(flow::FlowLevel& L, const LuSgs& settings) {
   const grid::Metrics& m = g.metrics;
   const double omega = settings.omega;
   // With a unit CFL the level's time step is V / (lambda_i + lambda_j + lambda_k).
-  full_residual(L, 1.0);
-
-  std::vector<double> plane_sums(nk, 0.0);
-#pragma omp parallel for if (worth_threads(L.Q.size()))
-  for (int k = 0; k < nk; ++k) {
-    for (int j = 0; j < nj; ++j) {
-      for (int i = 0; i < ni; ++i) {
-        const double r = L.Q(i, j, k)[0] / m.volume(i, j, k);
-        plane_sums[k] += r * r;
-      }
-    }
-  }
-  const double rms = rms_of_planes(L, plane_sums);
+  const double rms = residual_rms(L, 1.0);
 
   // V / dt + omega (lambda_i + lambda_j + lambda_k) + c_new V / dtau.
   const auto diagonal = [&](int i, int j, int k) {

@@ -143,6 +143,8 @@ double Multigrid::cycle() {
 
 double Multigrid::fine_step() { return smooth(0); }
 
+double Multigrid::fine_residual() { return residual_rms(levels_.front(), pseudo_time_.cfl); }
+
 bool Multigrid::lu_sgs_on(int l) const { return lu_sgs_ && (l == 0 || lu_sgs_coarse_); }
 
 double Multigrid::smooth(int l) {

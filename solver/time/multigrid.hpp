@@ -47,6 +47,8 @@ class Multigrid {
   double cycle();
   // One pseudo-time step of the finest level without the coarse levels (single-grid cost).
   double fine_step();
+  // The RMS density residual of the finest level's state, as cycle() would return it.
+  double fine_residual();
 
   flow::FlowLevel& finest() { return levels_.front(); }
   const flow::FlowLevel& finest() const { return levels_.front(); }

@@ -42,6 +42,21 @@ void full_residual(flow::FlowLevel& L, double cfl) {
   });
 }
 
+double residual_rms(flow::FlowLevel& L, double cfl) {
+  full_residual(L, cfl);
+  std::vector<double> plane_sums(L.block.ck(), 0.0);
+#pragma omp parallel for if (worth_threads(L.Q.size()))
+  for (int k = 0; k < L.block.ck(); ++k) {
+    for (int j = 0; j < L.block.cj(); ++j) {
+      for (int i = 0; i < L.block.ci(); ++i) {
+        const double r = L.Q(i, j, k)[0] / L.block.metrics.volume(i, j, k);
+        plane_sums[k] += r * r;
+      }
+    }
+  }
+  return rms_of_planes(L, plane_sums);
+}
+
 double rk5_step(flow::FlowLevel& L, const ResidualSmoother& smoother, const PseudoTime& pt) {
   const int ni = L.block.ci();
   const int nj = L.block.cj();

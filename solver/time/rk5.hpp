@@ -46,4 +46,7 @@ void full_residual(flow::FlowLevel& level, double cfl);
 // added in plane order (the same for any number of threads).
 double rms_of_planes(const flow::FlowLevel& level, const std::vector<double>& plane_sums);
 
+// full_residual, and the RMS of its density residual per volume (the figure the steps return).
+double residual_rms(flow::FlowLevel& level, double cfl);
+
 }  // namespace rollsim::time

@@ -614,19 +614,22 @@ CaseSpec bundled_case(const std::string& name) {
                                         "studies/cases" / (name + ".json")));
 }
 
-// The LU-SGS variant of the paper case is the paper case with the implicit smoother and inner
-// criteria of residual drop (its C_l settles long before its flow does), nothing else.
-TEST(StudyCases, TheLuSgsPaperCaseDiffersOnlyInTheSmootherAndTheInnerCriteria) {
+// The LU-SGS variant of the paper case is the paper case with the implicit smoother, inner
+// criteria of residual drop (its C_l settles long before its flow does) and extrapolated inner
+// starts, nothing else.
+TEST(StudyCases, TheLuSgsPaperCaseDiffersOnlyInTheSmootherAndTheInnerIterations) {
   CaseSpec lu_sgs = bundled_case("paper-lu-sgs");
   const CaseSpec paper = bundled_case("paper");
   EXPECT_EQ(lu_sgs.numerics.smoother, SmootherKind::kLuSgs);
   EXPECT_EQ(lu_sgs.time.inner_residual_drop, 1.4);
   EXPECT_LT(lu_sgs.time.inner_cl_change, paper.time.inner_cl_change);
+  EXPECT_EQ(lu_sgs.time.inner_start, InnerStartKind::kExtrapolated);
   lu_sgs.name = paper.name;
   lu_sgs.numerics.smoother = paper.numerics.smoother;
   lu_sgs.time.inner_max_cycles = paper.time.inner_max_cycles;
   lu_sgs.time.inner_residual_drop = paper.time.inner_residual_drop;
   lu_sgs.time.inner_cl_change = paper.time.inner_cl_change;
+  lu_sgs.time.inner_start = paper.time.inner_start;
   EXPECT_EQ(to_json(lu_sgs), to_json(paper));
 }
 

@@ -58,23 +58,30 @@ TEST(FarField, KeepsTheUpwindInvariants) {
   EXPECT_LT((same.q - w_inf.q).norm(), 1e-14);
 }
 
+// The multigrid of a scheme and smoother on the deformed tiny block, started from w.
+time::Multigrid tiny_multigrid(const SchemeCase& scheme,
+                               const bc::BlockBoundaries& bc,
+                               const Prim& w) {
+  NumericsSettings numerics;
+  numerics.scheme = scheme.kind;
+  numerics.smoother = scheme.smoother;
+  FlowLevel fine =
+      make_flow_level(deformed_tiny_block(), bc, flux::make_scheme(numerics, 0), Gas{}, w);
+  return time::Multigrid(
+      std::move(fine), numerics, time::MultigridOptions{}, time::PseudoTime{numerics.cfl, {}});
+}
+
 class FreeStream : public ::testing::TestWithParam<SchemeCase> {};
 
 // A uniform flow is an exact solution of the discrete equations on any closed cells: with the
 // wall replaced by free-stream ghosts, it must stay uniform through multigrid cycles, with the
 // apex line, the O closure, the wake cut and the characteristic far field all active.
 TEST_P(FreeStream, IsPreservedOnTheDeformedGrid) {
-  NumericsSettings numerics;
-  numerics.scheme = GetParam().kind;
-  numerics.smoother = GetParam().smoother;
   const Gas gas;
   const Prim w_inf = free_stream_state(0.5, 17.0, 20.0, gas);
   bc::BlockBoundaries bc = bc::c_o_boundaries();
   bc.k_min = bc::Side::kFixed;
-  FlowLevel fine =
-      make_flow_level(deformed_tiny_block(), bc, flux::make_scheme(numerics, 0), gas, w_inf);
-  time::Multigrid mg(
-      std::move(fine), numerics, time::MultigridOptions{}, time::PseudoTime{numerics.cfl, {}});
+  time::Multigrid mg = tiny_multigrid(GetParam(), bc, w_inf);
   ASSERT_EQ(mg.levels(), 3);
   double residual = 0.0;
   for (int cycle = 0; cycle < 50; ++cycle) residual = mg.cycle();
@@ -83,6 +90,22 @@ TEST_P(FreeStream, IsPreservedOnTheDeformedGrid) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, FreeStream, kSchemesAndSmoothers, scheme_case_name);
+
+class FineResidual : public ::testing::TestWithParam<SchemeCase> {};
+
+// The residual a dual-time step measures its start by is the one the next cycle returns: the
+// same state, the same figure, to the bit.
+TEST_P(FineResidual, IsTheResidualTheNextCycleReturns) {
+  time::Multigrid mg =
+      tiny_multigrid(GetParam(), bc::c_o_boundaries(), free_stream_state(0.5, 17.0, 0.0, Gas{}));
+  for (int cycle = 0; cycle < 5; ++cycle) mg.cycle();
+  const double residual = mg.fine_residual();
+  EXPECT_GT(residual, 1e-6);  // the flow about the wall is far from converged
+  EXPECT_EQ(mg.fine_residual(), residual);
+  EXPECT_EQ(mg.cycle(), residual);
+}
+
+INSTANTIATE_TEST_SUITE_P(Schemes, FineResidual, kSchemesAndSmoothers, scheme_case_name);
 
 }  // namespace
 }  // namespace rollsim::flow

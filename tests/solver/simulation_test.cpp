@@ -77,6 +77,16 @@ TEST(Restart, ContinuesBitForBitWithTheLuSgsSmoother) {
   }
 }
 
+// The extrapolated start reads level n - 1, which the state carries.
+TEST(Restart, ContinuesBitForBitFromExtrapolatedStarts) {
+  CaseSpec spec = tiny_case(CouplingKind::kTrapezoidal);
+  spec.time.inner_start = InnerStartKind::kExtrapolated;
+  expect_bit_for_bit_restart(spec);
+  Simulation sim = Simulation::start(spec);
+  for (int n = 0; n < 6; ++n) sim.physical_step();
+  EXPECT_GT(sim.costs().extrapolated_starts, 0);  // so the restart crossed extrapolated starts
+}
+
 INSTANTIATE_TEST_SUITE_P(Couplings,
                          Restart,
                          ::testing::Values(CouplingKind::kTransferMatrix,
@@ -107,21 +117,27 @@ TEST(Simulation, ResumeRefusesAStateWhoseHistoryDoesNotMatchItsStep) {
   EXPECT_THROW(Simulation::resume(spec, state), std::invalid_argument);
 }
 
-// C_l at tau = 2 of a forced roll oscillation phi = A sin(k tau), the inner iterations converged
-// far below the time error.
-double forced_oscillation_cl(double dtau) {
+// A forced roll oscillation phi = 5 deg sin(k tau) on tiny to tau_end, each step converged to
+// inner_drop orders (the C_l test off).
+CaseSpec forced_oscillation_case(double k, double dtau, double tau_end, double inner_drop) {
   CaseSpec spec = tiny_case(CouplingKind::kPrescribed);
   spec.schedule.preset = "none";
   spec.schedule.segments.clear();
   spec.steady.max_cycles = 200;
   spec.motion.amplitude_deg = 5.0;
-  spec.motion.reduced_frequency = 1.0;
+  spec.motion.reduced_frequency = k;
   spec.time.dtau = dtau;
-  spec.time.tau_end = 1.0;
+  spec.time.tau_end = tau_end;
   spec.time.inner_max_cycles = 200;
-  spec.time.inner_residual_drop = 3.0;
+  spec.time.inner_residual_drop = inner_drop;
   spec.time.inner_cl_change = 0.0;
-  Simulation sim = Simulation::start(spec);
+  return spec;
+}
+
+// C_l at tau = 1 of a forced roll oscillation, the inner iterations converged far below the time
+// error.
+double forced_oscillation_cl(double dtau) {
+  Simulation sim = Simulation::start(forced_oscillation_case(1.0, dtau, 1.0, 3.0));
   while (!sim.finished()) sim.physical_step();
   EXPECT_DOUBLE_EQ(sim.tau(), 1.0);
   return sim.state().history.back().Cl;
@@ -137,6 +153,45 @@ TEST(Simulation, ForcedRollOscillationIsSecondOrderInTime) {
   RecordProperty("observed_order", std::to_string(order));
   EXPECT_GT(order, 1.8) << "C_l " << c1 << ", " << c2 << ", " << c4;
   EXPECT_GT(std::abs(c1 - c4), 1e-6);  // the motion does change C_l
+}
+
+// A forced roll oscillation over about half a period, each step converged to a 2-order drop.
+Simulation forced_oscillation(InnerStartKind inner_start) {
+  CaseSpec spec = forced_oscillation_case(0.5, 0.2, 6.0, 2.0);
+  spec.time.inner_start = inner_start;
+  Simulation sim = Simulation::start(spec);
+  while (!sim.finished()) sim.physical_step();
+  return sim;
+}
+
+// Started from the extrapolation, a step reaches the residual it would reach from U^n (its drop
+// is measured from there) in fewer cycles, and the history is the same to within the inner
+// convergence error.
+TEST(Simulation, ExtrapolatedStartsReachTheSameResidualInFewerCycles) {
+  const Simulation previous = forced_oscillation(InnerStartKind::kPrevious);
+  const Simulation extrapolated = forced_oscillation(InnerStartKind::kExtrapolated);
+  const std::vector<StepRecord>& a = previous.state().history;
+  const std::vector<StepRecord>& b = extrapolated.state().history;
+  ASSERT_EQ(a.size(), b.size());
+  double cl_range = 0.0;
+  for (std::size_t n = 1; n < a.size(); ++n) {
+    SCOPED_TRACE("step " + std::to_string(n));
+    EXPECT_GE(b[n].inner_drop_orders, 2.0);
+    cl_range = std::max(cl_range, std::abs(a[n].Cl - a[0].Cl));
+  }
+  double cl_difference = 0.0;
+  for (std::size_t n = 0; n < a.size(); ++n) {
+    cl_difference = std::max(cl_difference, std::abs(a[n].Cl - b[n].Cl));
+  }
+  ASSERT_GT(cl_range, 1e-4);
+  EXPECT_LT(cl_difference, 0.02 * cl_range);
+  EXPECT_GT(extrapolated.costs().extrapolated_starts, 0);
+  EXPECT_EQ(previous.costs().extrapolated_starts, 0);
+  EXPECT_LT(extrapolated.costs().inner_cycles, 0.8 * previous.costs().inner_cycles);
+  RecordProperty("cl_difference_over_range", std::to_string(cl_difference / cl_range));
+  RecordProperty("inner_cycles",
+                 std::to_string(previous.costs().inner_cycles) + " from U^n, " +
+                     std::to_string(extrapolated.costs().inner_cycles) + " extrapolated");
 }
 
 // A run whose elevons step to delta_deg over tau in [0, 2] and hold, free to roll.
