@@ -74,39 +74,51 @@ struct Prim {
   double& operator[](int v) { return q[v]; }
 };
 
-// Linear algebra on a state: Cons with Cons and Prim with Prim, never mixed. Forced inline:
-// GCC otherwise keeps them as calls in the flux loops, where they cost a fifth of the time.
+// Linear algebra on a state: Cons with Cons and Prim with Prim, never mixed. Forced inline and
+// written component by component: GCC otherwise keeps these, or the Eigen constructors inside
+// them, as calls in the flux loops, where they cost a fifth of the time. The components are the
+// same IEEE operations Eigen's expressions perform, so the results are the same bits.
 template <class S>
 concept FlowState = std::same_as<S, Cons> || std::same_as<S, Prim>;
 
 template <FlowState S>
 [[gnu::always_inline]] inline S operator+(const S& a, const S& b) {
-  return S(Vec5(a.q + b.q));
+  Vec5 r;
+  for (int v = 0; v < 5; ++v) r[v] = a.q[v] + b.q[v];
+  return S(r);
 }
 template <FlowState S>
 [[gnu::always_inline]] inline S operator-(const S& a, const S& b) {
-  return S(Vec5(a.q - b.q));
+  Vec5 r;
+  for (int v = 0; v < 5; ++v) r[v] = a.q[v] - b.q[v];
+  return S(r);
 }
 template <FlowState S>
 [[gnu::always_inline]] inline S operator-(const S& a) {
-  return S(Vec5(-a.q));
+  Vec5 r;
+  for (int v = 0; v < 5; ++v) r[v] = -a.q[v];
+  return S(r);
 }
 template <FlowState S>
 [[gnu::always_inline]] inline S operator*(double s, const S& a) {
-  return S(Vec5(s * a.q));
+  Vec5 r;
+  for (int v = 0; v < 5; ++v) r[v] = s * a.q[v];
+  return S(r);
 }
 template <FlowState S>
 [[gnu::always_inline]] inline S operator*(const S& a, double s) {
-  return S(Vec5(a.q * s));
+  Vec5 r;
+  for (int v = 0; v < 5; ++v) r[v] = a.q[v] * s;
+  return S(r);
 }
 template <FlowState S>
 [[gnu::always_inline]] inline S& operator+=(S& a, const S& b) {
-  a.q += b.q;
+  for (int v = 0; v < 5; ++v) a.q[v] += b.q[v];
   return a;
 }
 template <FlowState S>
 [[gnu::always_inline]] inline S& operator-=(S& a, const S& b) {
-  a.q -= b.q;
+  for (int v = 0; v < 5; ++v) a.q[v] -= b.q[v];
   return a;
 }
 template <FlowState S>
