@@ -62,19 +62,20 @@ bool is_wall(const FlowLevel& L, int t, int a, int b) {
   return D == 2 && t == 0 && bc::is_wall_face(L.block, L.bc, a, b);
 }
 
+// The face kernels write their flux in place: returned by value, the five numbers would be read
+// back as vectors right after their scalar stores, which stalls on store forwarding.
 template <int D>
-Cons central_face(const FlowLevel& L, int t, int a, int b, const Vec3& S, double g) {
-  return flux::jst_central_flux(at<Field<Cons>, D>(L.U, t - 1, a, b),
-                                at<Field<Prim>, D>(L.W, t - 1, a, b),
-                                at<Field<Cons>, D>(L.U, t, a, b),
-                                at<Field<Prim>, D>(L.W, t, a, b),
-                                S,
-                                g);
+void central_face(const FlowLevel& L, int t, int a, int b, const Vec3& S, double g, Cons& out) {
+  flux::jst_central_flux(at<Field<Cons>, D>(L.U, t - 1, a, b),
+                         at<Field<Prim>, D>(L.W, t - 1, a, b),
+                         at<Field<Cons>, D>(L.U, t, a, b),
+                         at<Field<Prim>, D>(L.W, t, a, b),
+                         S,
+                         g,
+                         out);
 }
 
 // The central flux of face t, or on a slip wall the pressure flux (0, p_w S, p_w x_t . S).
-// The face kernels write their flux in place: returned by value, the five numbers would be read
-// back as vectors right after their scalar stores, which stalls on store forwarding.
 template <int D>
 void convective_face(const FlowLevel& L, int t, int a, int b, Cons& out) {
   const Vec3& S = Axis<D>::face(L.block.metrics, t, a, b);
@@ -88,7 +89,7 @@ void convective_face(const FlowLevel& L, int t, int a, int b, Cons& out) {
     out = Cons(0.0, p * S, p * g);
     return;
   }
-  out = central_face<D>(L, t, a, b, S, g);
+  central_face<D>(L, t, a, b, S, g, out);
 }
 
 // The Martinelli-scaled radius of the cell on the far side of face t in direction D for a
@@ -186,7 +187,12 @@ void dissipative_face(const FlowLevel& L,
   const double g = Axis<D>::speed(L.block, t, a, b);
   const Prim& w_l = at<Field<Prim>, D>(L.W, t - 1, a, b);
   const Prim& w_r = at<Field<Prim>, D>(L.W, t, a, b);
-  const Cons central = known_central ? *known_central : central_face<D>(L, t, a, b, S, g);
+  Cons central;
+  if (known_central) {
+    central = *known_central;
+  } else {
+    central_face<D>(L, t, a, b, S, g, central);
+  }
   if (s.first_order) {
     out = central - flux::roe_flux(w_l, w_r, S, g, L.gas, s.roe);
     return;

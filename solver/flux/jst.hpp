@@ -53,29 +53,37 @@ inline constexpr double kMartinelliZeta = 2.0 / 3.0;
 // of the average state. It is the same central part as roe_flux's, so the two schemes differ
 // only in their dissipation, and it is exact for a uniform state on any moving face.
 // The cell states come in both forms (u = to_cons(w)) and rho E is taken from u. Written
-// component by component: assembling each side's flux as a vector and adding the two stalls on
-// store forwarding, and this is the innermost kernel of the solver.
-[[gnu::always_inline]] inline Cons jst_central_flux(const Cons& u_left,
+// component by component into `flux`, the five numbers held until all are known: assembling
+// each side's flux as a vector, or returning the sum by value, stalls on store forwarding when
+// the scalar results are read back as vectors, and this is the innermost kernel of the solver.
+[[gnu::always_inline]] inline void jst_central_flux(const Cons& u_left,
                                                     const Prim& w_left,
                                                     const Cons& u_right,
                                                     const Prim& w_right,
                                                     const Vec3& area,
-                                                    double grid_normal_speed) {
+                                                    double grid_normal_speed,
+                                                    Cons& flux) {
   const double V_l = w_left.u() * area[0] + w_left.v() * area[1] + w_left.w() * area[2];
   const double V_r = w_right.u() * area[0] + w_right.v() * area[1] + w_right.w() * area[2];
   const double mass_l = w_left.rho() * (V_l - grid_normal_speed);
   const double mass_r = w_right.rho() * (V_r - grid_normal_speed);
   const double p_l = w_left.p();
   const double p_r = w_right.p();
-  Cons F;
-  F.q[0] = 0.5 * (mass_l + mass_r);
-  for (int d = 0; d < 3; ++d) {
-    F.q[1 + d] = 0.5 * ((mass_l * w_left[1 + d] + p_l * area[d]) +
-                        (mass_r * w_right[1 + d] + p_r * area[d]));
-  }
-  F.q[4] = 0.5 * ((u_left.rho_E() * (V_l - grid_normal_speed) + p_l * V_l) +
-                  (u_right.rho_E() * (V_r - grid_normal_speed) + p_r * V_r));
-  return F;
+  const auto momentum = [&](int d) {
+    return 0.5 *
+           ((mass_l * w_left[1 + d] + p_l * area[d]) + (mass_r * w_right[1 + d] + p_r * area[d]));
+  };
+  const double mass = 0.5 * (mass_l + mass_r);
+  const double momentum_x = momentum(0);
+  const double momentum_y = momentum(1);
+  const double momentum_z = momentum(2);
+  const double energy = 0.5 * ((u_left.rho_E() * (V_l - grid_normal_speed) + p_l * V_l) +
+                               (u_right.rho_E() * (V_r - grid_normal_speed) + p_r * V_r));
+  flux.q[0] = mass;
+  flux.q[1] = momentum_x;
+  flux.q[2] = momentum_y;
+  flux.q[3] = momentum_z;
+  flux.q[4] = energy;
 }
 
 // The same from primitive states alone, rho E from to_cons: one kernel for the solver and its
@@ -85,8 +93,10 @@ inline Cons jst_central_flux(const Prim& w_left,
                              const Vec3& area,
                              double grid_normal_speed,
                              const Gas& gas) {
-  return jst_central_flux(
-      to_cons(w_left, gas), w_left, to_cons(w_right, gas), w_right, area, grid_normal_speed);
+  Cons flux;
+  jst_central_flux(
+      to_cons(w_left, gas), w_left, to_cons(w_right, gas), w_right, area, grid_normal_speed, flux);
+  return flux;
 }
 
 // nu_i = |p_{i+1} - 2 p_i + p_{i-1}| / (p_{i+1} + 2 p_i + p_{i-1}), in [0, 1) for p > 0;
@@ -113,11 +123,16 @@ inline double jst_face_sensor(double nu_i, double nu_ip1) { return std::max(nu_i
   const double eps2 = c.kappa2 * nu;
   const double eps4 = std::max(0.0, c.kappa4 - eps2);
   // The third difference from first differences, (D+ + D-) - 2 D0: exactly zero for a uniform
-  // state and exactly antisymmetric under mirroring the stencil.
-  const Cons d_minus = w0 - wm1;
-  const Cons d0 = wp1 - w0;
-  const Cons d_plus = wp2 - wp1;
-  return lambda * (eps2 * d0 - eps4 * ((d_plus + d_minus) - 2 * d0));
+  // state and exactly antisymmetric under mirroring the stencil. Component by component, with
+  // no state-sized temporaries: their scalar stores read back as vectors stalled the sweep.
+  Vec5 d;
+  for (int v = 0; v < 5; ++v) {
+    const double d_minus = w0.q[v] - wm1.q[v];
+    const double d0 = wp1.q[v] - w0.q[v];
+    const double d_plus = wp2.q[v] - wp1.q[v];
+    d[v] = lambda * (eps2 * d0 - eps4 * ((d_plus + d_minus) - 2.0 * d0));
+  }
+  return Cons(d);
 }
 
 // phi = lambda_dir (1 + (lambda_1 / lambda_dir)^zeta + (lambda_2 / lambda_dir)^zeta): the cell's

@@ -16,7 +16,8 @@ void refresh(flow::FlowLevel& L) {
 }
 
 // R* = Q - D + P + physical_rate V U + physical_source of cell (i, j, k), from Q - D.
-Vec5 unsteady_residual(const flow::FlowLevel& L, int i, int j, int k, const Vec5& q_minus_d) {
+[[gnu::always_inline]] inline Vec5 unsteady_residual(
+    const flow::FlowLevel& L, int i, int j, int k, const Vec5& q_minus_d) {
   Vec5 r = q_minus_d;
   if (!L.forcing.empty()) r += L.forcing(i, j, k).q;
   if (L.physical_rate != 0.0) {
