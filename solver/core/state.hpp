@@ -187,12 +187,12 @@ inline Cons euler_flux(const Prim& w, const Vec3& area, double grid_normal_speed
 //           V_rel d(rho E) + (rho E + p) dV + V dp).
 // Its divisions do not involve dU, so a chain of dependent increments (LU-SGS's sweeps) runs
 // through multiplications and additions only.
-inline Vec5 euler_flux_differential(const Cons& u,
-                                    const Prim& w,
-                                    const Vec5& du,
-                                    const Vec3& area,
-                                    double grid_normal_speed,
-                                    const Gas& gas) {
+[[gnu::always_inline]] inline Vec5 euler_flux_differential(const Cons& u,
+                                                           const Prim& w,
+                                                           const Vec5& du,
+                                                           const Vec3& area,
+                                                           double grid_normal_speed,
+                                                           const Gas& gas) {
   const double rho = w.rho();
   const double p = w.p();
   const Vec3 vel = w.velocity();
@@ -203,7 +203,7 @@ inline Vec5 euler_flux_differential(const Cons& u,
   const double dp = (gas.gamma - 1.0) * (du[4] - vel.dot(dm) + 0.5 * vel.squaredNorm() * du[0]);
   Vec5 dF;
   dF[0] = rho_dV + V_rel * du[0];
-  dF.segment<3>(1) = V_rel * dm + rho_dV * vel + dp * area;
+  for (int d = 0; d < 3; ++d) dF[1 + d] = (V_rel * dm[d] + rho_dV * vel[d]) + dp * area[d];
   dF[4] = V_rel * du[4] + ((u.rho_E() + p) / rho) * rho_dV + V * dp;
   return dF;
 }

@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "time/lu_sgs.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <thread>
 #include <vector>
 
 #include "core/parallel.hpp"
@@ -15,42 +19,65 @@ namespace {
 // (U, W) with increment dU, face S outward from the cell being updated and moving with
 // g = x_t . S, A the Jacobian of its flux through S and lambda its spectral radius. Zero across a
 // collapsed face.
-Vec5 coupling(const Cons& u,
-              const Prim& w,
-              const Vec5& du,
-              const Vec3& S,
-              double g,
-              double omega,
-              const Gas& gas) {
+// Inlined and component by component: as a call returning five numbers, each was stored and
+// read back as vectors by the sweep, which stalls on store forwarding.
+[[gnu::always_inline]] inline Vec5 coupling(const Cons& u,
+                                            const Prim& w,
+                                            const Vec5& du,
+                                            const Vec3& S,
+                                            double g,
+                                            double omega,
+                                            const Gas& gas) {
   if (S.isZero(0.0)) return Vec5::Zero();
-  return 0.5 * (euler_flux_differential(u, w, du, S, g, gas) -
-                (omega * spectral_radius(w, S, g, gas)) * du);
+  const Vec5 dF = euler_flux_differential(u, w, du, S, g, gas);
+  const double radius = omega * spectral_radius(w, S, g, gas);
+  Vec5 c;
+  for (int v = 0; v < 5; ++v) c[v] = 0.5 * (dF[v] - radius * du[v]);
+  return c;
 }
 
-// A wavefront's cells cost about as much as a residual's each; shared from this many on, the
-// threads' gain outweighs their wake-up (core/parallel.hpp's bound is for lighter loops).
-constexpr std::size_t kMinParallelWavefront = 256;
-
-// Runs cell(i, j, k) over every cell in wavefronts of i lines with j + k constant, the lines of
-// a wavefront in parallel: forward (increasing j + k, increasing i) or backward.
+// Runs cell(i, j, k) over every cell, each after all of its lower neighbours (forward) or all
+// of its upper ones (backward), which is all that fixes a Gauss-Seidel sweep's result: the
+// threads share the k range in slabs and pipeline over the j planes, thread t starting plane j
+// once thread t - 1 has finished it (forward; the reverse backward). Along i and j, and across k
+// inside a slab, a thread meets the dependencies in its own order. Compared with wavefronts of
+// j + k, which need a barrier after each of nj + nk - 1 fronts, the threads wait only on their
+// neighbour slab and at most once per plane. The O closure's and the wake cut's connections join
+// two j planes of one slab, the lower j the lower neighbour, so the plane order covers them too.
 template <class CellFn>
-void wavefronts(int ni, int nj, int nk, bool forward, CellFn&& cell) {
-  const int fronts = nj + nk - 1;
-  for (int f = 0; f < fronts; ++f) {
-    const int m = forward ? f : fronts - 1 - f;
-    const int j_lo = std::max(0, m - (nk - 1));
-    const int j_hi = std::min(nj - 1, m);
-    const int lines = j_hi - j_lo + 1;
-#pragma omp parallel for if (lines > 1 && \
-                             static_cast <std::size_t>(lines) * ni >= kMinParallelWavefront)
-    for (int line = 0; line < lines; ++line) {
-      const int j = j_lo + line;
-      const int k = m - j;
-      if (forward) {
-        for (int i = 0; i < ni; ++i) cell(i, j, k);
-      } else {
-        for (int i = ni - 1; i >= 0; --i) cell(i, j, k);
+void pipelined_sweep(int ni, int nj, int nk, bool forward, CellFn&& cell) {
+  const std::size_t cells = static_cast<std::size_t>(ni) * nj * nk;
+  const int max_threads = omp_get_max_threads();
+  // Planes finished by each thread, in the sweep's order; a thread's own slot only it writes.
+  std::vector<std::atomic<int>> finished(max_threads);
+  for (auto& f : finished) f.store(0, std::memory_order_relaxed);
+#pragma omp parallel if (worth_threads(cells) && nk > 1)
+  {
+    const int threads = omp_get_num_threads();
+    const int id = omp_get_thread_num();
+    const int k_begin = static_cast<int>(static_cast<long>(nk) * id / threads);
+    const int k_end = static_cast<int>(static_cast<long>(nk) * (id + 1) / threads);
+    // The slab the sweep meets first waits on no one; the others on the slab met before theirs.
+    const bool first = forward ? id == 0 : id == threads - 1;
+    const int before = forward ? id - 1 : id + 1;
+    for (int plane = 0; plane < nj; ++plane) {
+      if (!first) {
+        // Spin briefly, then yield: a team larger than the free cores must not starve the
+        // thread it waits for.
+        for (int spins = 0; finished[before].load(std::memory_order_acquire) <= plane; ++spins) {
+          if (spins > 1000) std::this_thread::yield();
+        }
       }
+      const int j = forward ? plane : nj - 1 - plane;
+      for (int kk = k_begin; kk < k_end; ++kk) {
+        const int k = forward ? kk : k_end - 1 - (kk - k_begin);
+        if (forward) {
+          for (int i = 0; i < ni; ++i) cell(i, j, k);
+        } else {
+          for (int i = ni - 1; i >= 0; --i) cell(i, j, k);
+        }
+      }
+      finished[id].store(plane + 1, std::memory_order_release);
     }
   }
 }
@@ -85,7 +112,7 @@ double lu_sgs_step(flow::FlowLevel& L, const LuSgs& settings) {
   };
 
   // Q: -R* becomes dU* (forward), then dU (backward), in place.
-  wavefronts(ni, nj, nk, true, [&](int i, int j, int k) {
+  pipelined_sweep(ni, nj, nk, true, [&](int i, int j, int k) {
     Vec5 rhs = -L.Q(i, j, k).q;
     if (i > 0) rhs -= neighbour(i - 1, j, k, -m.face_i(i, j, k), -g.speed_i(i, j, k));
     if (j > 0) rhs -= neighbour(i, j - 1, k, -m.face_j(i, j, k), -g.speed_j(i, j, k));
@@ -97,7 +124,7 @@ double lu_sgs_step(flow::FlowLevel& L, const LuSgs& settings) {
     }
     L.Q(i, j, k).q = rhs * (1.0 / diagonal(i, j, k));
   });
-  wavefronts(ni, nj, nk, false, [&](int i, int j, int k) {
+  pipelined_sweep(ni, nj, nk, false, [&](int i, int j, int k) {
     Vec5 upper = Vec5::Zero();
     if (i < ni - 1) upper += neighbour(i + 1, j, k, m.face_i(i + 1, j, k), g.speed_i(i + 1, j, k));
     if (j < nj - 1) upper += neighbour(i, j + 1, k, m.face_j(i, j + 1, k), g.speed_j(i, j + 1, k));

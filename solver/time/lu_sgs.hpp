@@ -19,8 +19,8 @@
 // The right-hand side is the full residual of the scheme (JST or Roe-MUSCL, with the multigrid
 // forcing and the physical-time terms), so the converged state is the scheme's; the implicit
 // operator only changes how fast it is reached. Cell (i, j, k)'s update depends only on those of
-// its lower (upper) neighbours, so the sweeps run in wavefronts of i lines with j + k constant,
-// the lines of a wavefront in parallel, and the result is the same for any number of threads.
+// its lower (upper) neighbours, so the threads can share a sweep in slabs of k, pipelined over
+// the j planes, and the result is the same for any number of threads.
 #pragma once
 
 #include "flow/flow_level.hpp"
