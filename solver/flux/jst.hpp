@@ -109,10 +109,43 @@ inline double jst_pressure_sensor(double p_m1, double p0, double p_p1) {
 // The sensor at face i+1/2: the larger of its two cells' sensors (standard JST).
 inline double jst_face_sensor(double nu_i, double nu_ip1) { return std::max(nu_i, nu_ip1); }
 
+// scale [eps2 (w_{i+1} - w_i) - eps4 (w_{i+2} - 3 w_{i+1} + 3 w_i - w_{i-1})], the blended
+// differences of JST's dissipation. The third difference is taken from first differences,
+// (D+ + D-) - 2 D0: exactly zero for a uniform state and exactly antisymmetric under mirroring
+// the stencil. Component by component, with no state-sized temporaries: their scalar stores read
+// back as vectors stalled the sweep.
+[[gnu::always_inline]] inline Cons jst_blended_differences(double scale,
+                                                           double eps2,
+                                                           double eps4,
+                                                           const Cons& wm1,
+                                                           const Cons& w0,
+                                                           const Cons& wp1,
+                                                           const Cons& wp2) {
+  Vec5 d;
+  for (int v = 0; v < 5; ++v) {
+    const double d_minus = w0.q[v] - wm1.q[v];
+    const double d0 = wp1.q[v] - w0.q[v];
+    const double d_plus = wp2.q[v] - wp1.q[v];
+    d[v] = scale * (eps2 * d0 - eps4 * ((d_plus + d_minus) - 2.0 * d0));
+  }
+  return Cons(d);
+}
+
+// eps2 = kappa2 nu and eps4 = max(0, kappa4 - eps2): the background 4th difference switches off
+// where the shock term takes over.
+struct JstWeights {
+  double eps2;
+  double eps4;
+};
+
+inline JstWeights jst_weights(const JstCoeffs& c, double nu) {
+  const double eps2 = c.kappa2 * nu;
+  return {eps2, std::max(0.0, c.kappa4 - eps2)};
+}
+
 // d_{i+1/2} = lambda [eps2 (w_{i+1} - w_i) - eps4 (w_{i+2} - 3 w_{i+1} + 3 w_i - w_{i-1})]
-// with eps2 = kappa2 nu and eps4 = max(0, kappa4 - eps2): the background 4th difference
-// switches off where the shock term takes over. lambda is the scaled spectral radius of the
-// face (it carries the face area); nu is the face sensor.
+// with the weights of jst_weights. lambda is the scaled spectral radius of the face (it carries
+// the face area); nu is the face sensor.
 [[gnu::always_inline]] inline Cons jst_dissipation(const JstCoeffs& c,
                                                    double lambda,
                                                    double nu,
@@ -120,19 +153,8 @@ inline double jst_face_sensor(double nu_i, double nu_ip1) { return std::max(nu_i
                                                    const Cons& w0,
                                                    const Cons& wp1,
                                                    const Cons& wp2) {
-  const double eps2 = c.kappa2 * nu;
-  const double eps4 = std::max(0.0, c.kappa4 - eps2);
-  // The third difference from first differences, (D+ + D-) - 2 D0: exactly zero for a uniform
-  // state and exactly antisymmetric under mirroring the stencil. Component by component, with
-  // no state-sized temporaries: their scalar stores read back as vectors stalled the sweep.
-  Vec5 d;
-  for (int v = 0; v < 5; ++v) {
-    const double d_minus = w0.q[v] - wm1.q[v];
-    const double d0 = wp1.q[v] - w0.q[v];
-    const double d_plus = wp2.q[v] - wp1.q[v];
-    d[v] = lambda * (eps2 * d0 - eps4 * ((d_plus + d_minus) - 2.0 * d0));
-  }
-  return Cons(d);
+  const JstWeights e = jst_weights(c, nu);
+  return jst_blended_differences(lambda, e.eps2, e.eps4, wm1, w0, wp1, wp2);
 }
 
 // phi = lambda_dir (1 + (lambda_1 / lambda_dir)^zeta + (lambda_2 / lambda_dir)^zeta): the cell's

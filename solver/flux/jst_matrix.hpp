@@ -32,18 +32,21 @@ struct EigenvalueFloors {
   bool operator==(const EigenvalueFloors&) const = default;
 };
 
-// |A| dU through the face `area` moving with grid_normal_speed = x_t . S, at the face state
-// w_face: the wave decomposition of Roe's scheme applied to an increment of the conservative
-// variables (rho E in the energy component) instead of to a jump of primitive ones.
-inline Cons absolute_jacobian_times(const Prim& w_face,
-                                    const Cons& du,
-                                    const Vec3& area,
-                                    double grid_normal_speed,
-                                    const EigenvalueFloors& floors,
-                                    const Gas& gas) {
-  const double A = area.norm();
-  if (A == 0.0) return Cons();
-  const Vec3 n = area / A;
+// |A| dU per unit area of the face, and the face's spectral radius per unit area |V_rel| + c.
+struct FaceWaves {
+  Cons absolute_jacobian_times;
+  double radius;
+};
+
+// The wave decomposition of Roe's scheme applied to an increment of the conservative variables
+// (rho E in the energy component) instead of to a jump of primitive ones, through a face of
+// unit normal n moving with normal speed V_grid = x_t . n, at the face state w_face.
+inline FaceWaves face_waves(const Prim& w_face,
+                            const Cons& du,
+                            const Vec3& n,
+                            double V_grid,
+                            const EigenvalueFloors& floors,
+                            const Gas& gas) {
   const double rho = w_face.rho();
   const Vec3 u = w_face.velocity();
   const double q2 = u.squaredNorm();
@@ -51,7 +54,7 @@ inline Cons absolute_jacobian_times(const Prim& w_face,
   const double c = std::sqrt(c2);
   const double H = c2 / (gas.gamma - 1.0) + 0.5 * q2;
   const double V = u.dot(n);
-  const double V_rel = V - grid_normal_speed / A;
+  const double V_rel = V - V_grid;
 
   // The increment's waves: rho dV, dp, and rho du without its normal part.
   const Vec3 dm = du.momentum();
@@ -74,18 +77,32 @@ inline Cons absolute_jacobian_times(const Prim& w_face,
   const Vec3 momentum = a1 * (u - c * n) + a5 * (u + c * n) + a2 * u + l2 * rho_du_tangential;
   const double energy =
       a1 * (H - c * V) + a5 * (H + c * V) + a2 * 0.5 * q2 + l2 * u.dot(rho_du_tangential);
-  return A * Cons(mass, momentum, energy);
+  return {Cons(mass, momentum, energy), radius};
+}
+
+// |A| dU through the face `area` moving with grid_normal_speed = x_t . S, at the face state
+// w_face.
+inline Cons absolute_jacobian_times(const Prim& w_face,
+                                    const Cons& du,
+                                    const Vec3& area,
+                                    double grid_normal_speed,
+                                    const EigenvalueFloors& floors,
+                                    const Gas& gas) {
+  const double A = area.norm();
+  if (A == 0.0) return Cons();
+  return A * face_waves(w_face, du, area / A, grid_normal_speed / A, floors, gas)
+                 .absolute_jacobian_times;
 }
 
 // The face's dissipative flux from its four-cell stencil (conservative wm1 .. wp2, primitive
 // of the face's two cells w_left = cell i, w_right = cell i + 1) and the face sensor nu, with
 // lambda the scalar scheme's coefficient (the Martinelli-scaled radius of the face, from its
-// cells, flux/jst.hpp): |A| / rho(A) shares it out over the waves, rho(A) = |V_rel| + c |S| the
-// face's own spectral radius. Taking the scale from the cells and not from the face alone
-// keeps the scalar scheme's directional scaling and its treatment of the collapsed faces at the
-// apex, beside which the faces' own radii are far smaller than their cells'; without it the
-// scheme diverged on the `coarse` wing. With all eigenvalues at the spectral radius this is the
-// scalar dissipation.
+// cells, flux/jst.hpp): |A| / rho(A) shares it out over the waves, rho(A) = (|V_rel| + c) |S|
+// the face's own spectral radius, so the face area cancels. Taking the scale from the cells and
+// not from the face alone keeps the scalar scheme's directional scaling and its treatment of
+// the collapsed faces at the apex, beside which the faces' own radii are far smaller than their
+// cells'; without it the scheme diverged on the `coarse` wing. With all eigenvalues at the
+// spectral radius this is the scalar dissipation.
 [[gnu::always_inline]] inline Cons jst_matrix_dissipation(const JstCoeffs& c,
                                                           const EigenvalueFloors& floors,
                                                           double lambda,
@@ -99,17 +116,13 @@ inline Cons absolute_jacobian_times(const Prim& w_face,
                                                           const Vec3& area,
                                                           double grid_normal_speed,
                                                           const Gas& gas) {
+  const double A = area.norm();
+  if (A == 0.0) return Cons();
   const Prim w_face(Vec5(0.5 * (w_left.q + w_right.q)));
-  const double radius = spectral_radius(w_face, area, grid_normal_speed, gas);
-  if (radius == 0.0) return Cons();
-  const double eps2 = c.kappa2 * nu;
-  const double eps4 = std::max(0.0, c.kappa4 - eps2);
-  const Cons d_minus = w0 - wm1;
-  const Cons d0 = wp1 - w0;
-  const Cons d_plus = wp2 - wp1;
-  const Cons blended = eps2 * d0 - eps4 * ((d_plus + d_minus) - 2 * d0);
-  return (lambda / radius) *
-         absolute_jacobian_times(w_face, blended, area, grid_normal_speed, floors, gas);
+  const JstWeights e = jst_weights(c, nu);
+  const Cons blended = jst_blended_differences(1.0, e.eps2, e.eps4, wm1, w0, wp1, wp2);
+  const FaceWaves waves = face_waves(w_face, blended, area / A, grid_normal_speed / A, floors, gas);
+  return (lambda / waves.radius) * waves.absolute_jacobian_times;
 }
 
 }  // namespace rollsim::flux
