@@ -80,20 +80,6 @@ inline FaceWaves face_waves(const Prim& w_face,
   return {Cons(mass, momentum, energy), radius};
 }
 
-// |A| dU through the face `area` moving with grid_normal_speed = x_t . S, at the face state
-// w_face.
-inline Cons absolute_jacobian_times(const Prim& w_face,
-                                    const Cons& du,
-                                    const Vec3& area,
-                                    double grid_normal_speed,
-                                    const EigenvalueFloors& floors,
-                                    const Gas& gas) {
-  const double A = area.norm();
-  if (A == 0.0) return Cons();
-  return A * face_waves(w_face, du, area / A, grid_normal_speed / A, floors, gas)
-                 .absolute_jacobian_times;
-}
-
 // The face's dissipative flux from its four-cell stencil (conservative wm1 .. wp2, primitive
 // of the face's two cells w_left = cell i, w_right = cell i + 1) and the face sensor nu, with
 // lambda the scalar scheme's coefficient (the Martinelli-scaled radius of the face, from its

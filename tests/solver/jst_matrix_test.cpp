@@ -47,10 +47,19 @@ Waves waves_of(const Prim& w, const Vec3& S, double g) {
           Cons(1.0, u + c * n, H + c * V)};
 }
 
+// face_waves works per unit area: the face's unit normal and its normal speed x_t . S / |S|.
+FaceWaves waves_through(const Prim& w, const Cons& du, const Vec3& S, double g) {
+  const double A = S.norm();
+  return face_waves(w, du, S / A, g / A, kFloors, kGas);
+}
+
 void expect_eigenvector(const Prim& w, const Vec3& S, double g, const Cons& r, double lambda) {
-  const Cons applied = absolute_jacobian_times(w, r, S, g, kFloors, kGas);
-  const Cons expected = (lambda * S.norm()) * r;
-  EXPECT_LT((applied.q - expected.q).norm(), 1e-12 * (1.0 + expected.q.norm()));
+  const FaceWaves waves = waves_through(w, r, S, g);
+  const Cons expected = lambda * r;
+  EXPECT_LT((waves.absolute_jacobian_times.q - expected.q).norm(),
+            1e-12 * (1.0 + expected.q.norm()));
+  const double radius = spectral_radius(w, S, g, kGas);
+  EXPECT_NEAR(waves.radius * S.norm(), radius, 1e-13 * radius);
 }
 
 // Each wave is scaled by its own speed, the acoustic ones at least a quarter of the spectral
@@ -125,9 +134,9 @@ TEST(JstMatrix, SecondDifferenceTermIsTheLimitedJacobianTimesTheJump) {
   const Cons d =
       jst_matrix_dissipation(kPaper, kFloors, 1.5, nu, ul, ul, ur, ur, left, right, S, 0.0, kGas);
   const Prim face(Vec5(0.5 * (left.q + right.q)));
+  const FaceWaves waves = waves_through(face, kPaper.kappa2 * (ur - ul), S, 0.0);
   const Cons expected =
-      (1.5 / spectral_radius(face, S, 0.0, kGas)) *
-      absolute_jacobian_times(face, kPaper.kappa2 * (ur - ul), S, 0.0, kFloors, kGas);
+      (1.5 * S.norm() / spectral_radius(face, S, 0.0, kGas)) * waves.absolute_jacobian_times;
   EXPECT_LT((d.q - expected.q).norm(), 1e-15 * expected.q.norm());
   EXPECT_GT(expected.q.norm(), 0.1);
 }
