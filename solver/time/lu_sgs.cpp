@@ -44,6 +44,8 @@ namespace {
 // j + k, which need a barrier after each of nj + nk - 1 fronts, the threads wait only on their
 // neighbour slab and at most once per plane. The O closure's and the wake cut's connections join
 // two j planes of one slab, the lower j the lower neighbour, so the plane order covers them too.
+constexpr int kSpinsBeforeYield = 1000;
+
 template <class CellFn>
 void pipelined_sweep(int ni, int nj, int nk, bool forward, CellFn&& cell) {
   const std::size_t cells = static_cast<std::size_t>(ni) * nj * nk;
@@ -64,8 +66,13 @@ void pipelined_sweep(int ni, int nj, int nk, bool forward, CellFn&& cell) {
       if (!first) {
         // Spin briefly, then yield: a team larger than the free cores must not starve the
         // thread it waits for.
-        for (int spins = 0; finished[before].load(std::memory_order_acquire) <= plane; ++spins) {
-          if (spins > 1000) std::this_thread::yield();
+        int spins = 0;
+        while (finished[before].load(std::memory_order_acquire) <= plane) {
+          if (spins < kSpinsBeforeYield) {
+            ++spins;
+          } else {
+            std::this_thread::yield();
+          }
         }
       }
       const int j = forward ? plane : nj - 1 - plane;

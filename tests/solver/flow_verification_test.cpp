@@ -451,12 +451,13 @@ INSTANTIATE_TEST_SUITE_P(Schemes, WingSymmetry, kSchemes, kSchemeName);
 
 // Every face flux is computed once and every sum runs in a fixed order, so the thread count
 // changes nothing, to the bit.
-void expect_same_bits_on_one_and_two_threads(const CaseSpec& spec) {
+void expect_same_bits_on_one_thread_and(int team, const CaseSpec& spec) {
+  SCOPED_TRACE(std::to_string(team) + " threads");
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   SteadySolver one(spec);
   one.solve();
-  omp_set_num_threads(2);
+  omp_set_num_threads(team);
   SteadySolver two(spec);
   two.solve();
   omp_set_num_threads(threads);
@@ -475,17 +476,17 @@ void expect_same_bits_on_one_and_two_threads(const CaseSpec& spec) {
 }
 
 TEST(WingThreads, OneAndTwoThreadsGiveTheSameBits) {
-  expect_same_bits_on_one_and_two_threads(coarse_case(10.0, 5.0, 10));
+  expect_same_bits_on_one_thread_and(2, coarse_case(10.0, 5.0, 10));
 }
 
-// LU-SGS's sweeps run in wavefronts whose lines are shared among the threads; on `medium` they
-// are long enough to be (the coarse grids' run on one thread).
-TEST(WingThreads, TheLuSgsSweepsGiveTheSameBitsOnOneAndTwoThreads) {
+// LU-SGS's sweeps pipeline slabs of k over the j planes, each thread waiting on its neighbour
+// slab: two threads, an odd team that oversubscribes the cores, and a team larger than the
+// `coarse` grid's 8 k planes, whose empty slabs must still pass the planes on.
+TEST(WingThreads, TheLuSgsSweepsGiveTheSameBitsOnAnyTeam) {
   for (SchemeKind scheme : {SchemeKind::kJst, SchemeKind::kRoeMuscl}) {
     CaseSpec spec = coarse_case(10.0, 5.0, 3, scheme);
-    spec.grid.preset = "medium";
     spec.numerics.smoother = SmootherKind::kLuSgs;
-    expect_same_bits_on_one_and_two_threads(spec);
+    for (int team : {2, 3, 11}) expect_same_bits_on_one_thread_and(team, spec);
   }
 }
 
