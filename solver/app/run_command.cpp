@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -66,6 +67,14 @@ void print_progress(const flow::StepRecord& r, int steps_total, double wall_s, d
       wall_s,
       eta_s);
   std::fflush(stdout);
+}
+
+// The steps whose inner cycles ran out, which may have stopped short of their convergence: from
+// the history, so that a resumed run counts the steps before its checkpoint too.
+int steps_at_inner_max_cycles(const std::vector<flow::StepRecord>& history, int inner_max_cycles) {
+  return static_cast<int>(std::ranges::count_if(history, [&](const flow::StepRecord& r) {
+    return r.step > 0 && r.inner_cycles >= inner_max_cycles;
+  }));
 }
 
 // The steady start, or the newest usable checkpoint of the directory.
@@ -156,6 +165,16 @@ int run(const RunOptions& o) {
   }
 
   const flow::StepRecord& last = sim.state().history.back();
+  const int at_limit = steps_at_inner_max_cycles(sim.state().history, spec.time.inner_max_cycles);
+  if (at_limit > 0) {
+    std::fprintf(stderr,
+                 "run: warning: %d of %d steps used all %d inner cycles (time.inner_max_cycles) "
+                 "and may have stopped short of time.inner_residual_drop; their inner_residual "
+                 "is in history.csv\n",
+                 at_limit,
+                 last.step,
+                 spec.time.inner_max_cycles);
+  }
   const double wall = clock.seconds();
   nlohmann::json summary = {
       {"case", spec.name},
@@ -171,6 +190,7 @@ int run(const RunOptions& o) {
       {"finished", !stopped},
       {"resumed_from_step", resumed_from ? nlohmann::json(*resumed_from) : nlohmann::json()},
       {"checkpoints", loop.checkpoints},
+      {"steps_at_inner_max_cycles", at_limit},
       {"checkpoint_s", loop.checkpoint_s},
       {"checkpoint_share", wall > 0.0 ? loop.checkpoint_s / wall : 0.0},
       {"first_checkpoint_s", first_checkpoint_s ? nlohmann::json(*first_checkpoint_s) : nullptr},

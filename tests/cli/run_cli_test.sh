@@ -190,6 +190,13 @@ assert float(rows[-1]["tau"]) == 30.0 and int(rows[1]["inner_cycles"]) <= 4
 PY
   fail "a: checkpoint, history.h5 or history.csv content"
 cp "$dir/a/history.csv" "$dir/a_history.csv"
+# Four inner cycles are too few for tiny's steps: the summary counts the steps that used them all,
+# as history.csv shows them, and stderr warns.
+at_limit=$(awk -F, 'NR > 2 && $9 == 4' "$dir/a/history.csv" | wc -l)
+[ "$at_limit" -gt 0 ] || fail "a: no step used all 4 inner cycles; the count is not exercised"
+summary_is a 's["steps_at_inner_max_cycles"] == '"$at_limit"
+grep -q "warning: $at_limit of $steps steps used all 4 inner cycles" "$dir/a.err" ||
+  fail "a: no warning of the $at_limit steps at time.inner_max_cycles: $(cat "$dir/a.err")"
 
 # 2. Run B of the same case, stopped by SIGTERM part way, then resumed to the end.
 stop_part_way b_stop 12 "$dir/b"
@@ -205,6 +212,7 @@ cp -a "$dir/b" "$dir/d"  # for 4.
 run b_resume --dir "$dir/b" --resume
 expect_rc b_resume 0
 summary_is b_resume 's["finished"] is True and s["resumed_from_step"] == '"$b_step"' and s["steps"] == '"$steps"
+summary_is b_resume 's["steps_at_inner_max_cycles"] == '"$at_limit"  # the steps before the resume too
 grep -q "resuming at step $b_step" "$dir/b_resume.out" || fail "b: no 'resuming at step $b_step'"
 same_history b "$dir/b" "$dir/a"
 same_state b "$dir/b/checkpoints/$final" "$dir/a/checkpoints/$final"
