@@ -24,38 +24,47 @@ void update_time_step(FlowLevel& L, double cfl) {
   const grid::Block& g = L.block;
   const grid::Metrics& m = g.metrics;
   const bool scaled = !std::holds_alternative<flux::Upwind>(L.scheme);
+  const int ni = g.ci();
+  // The cell's radii (i, j, k); and its time step.
+  const auto radii = [&](int i, int j, int k) {
+    const Prim& w = L.W(i, j, k);
+    const Vec3 u = w.velocity();
+    const double c = sound_speed(w, L.gas);
+    const Vec3 lambda(cell_radius(u,
+                                  c,
+                                  m.face_i(i, j, k),
+                                  m.face_i(i + 1, j, k),
+                                  g.speed_i(i, j, k),
+                                  g.speed_i(i + 1, j, k)),
+                      cell_radius(u,
+                                  c,
+                                  m.face_j(i, j, k),
+                                  m.face_j(i, j + 1, k),
+                                  g.speed_j(i, j, k),
+                                  g.speed_j(i, j + 1, k)),
+                      cell_radius(u,
+                                  c,
+                                  m.face_k(i, j, k),
+                                  m.face_k(i, j, k + 1),
+                                  g.speed_k(i, j, k),
+                                  g.speed_k(i, j, k + 1)));
+    L.dt_over_volume(i, j, k) = cfl / (lambda[0] + lambda[1] + lambda[2]);
+    return lambda;
+  };
 #pragma omp parallel for if (worth_threads(m.volume.size()))
   for (int k = 0; k < g.ck(); ++k) {
     for (int j = 0; j < g.cj(); ++j) {
-      for (int i = 0; i < g.ci(); ++i) {
-        const Prim& w = L.W(i, j, k);
-        const Vec3 u = w.velocity();
-        const double c = sound_speed(w, L.gas);
-        const double li = cell_radius(u,
-                                      c,
-                                      m.face_i(i, j, k),
-                                      m.face_i(i + 1, j, k),
-                                      g.speed_i(i, j, k),
-                                      g.speed_i(i + 1, j, k));
-        const double lj = cell_radius(u,
-                                      c,
-                                      m.face_j(i, j, k),
-                                      m.face_j(i, j + 1, k),
-                                      g.speed_j(i, j, k),
-                                      g.speed_j(i, j + 1, k));
-        const double lk = cell_radius(u,
-                                      c,
-                                      m.face_k(i, j, k),
-                                      m.face_k(i, j, k + 1),
-                                      g.speed_k(i, j, k),
-                                      g.speed_k(i, j, k + 1));
-        L.dt_over_volume(i, j, k) = cfl / (li + lj + lk);
-        if (scaled) {
-          L.phi(i, j, k) = flux::martinelli_scaled_radii(Vec3(li, lj, lk));
-        } else {
-          L.phi(i, j, k) = Vec3(li, lj, lk);
-        }
+      if (!scaled) {
+        for (int i = 0; i < ni; ++i) L.phi(i, j, k) = radii(i, j, k);
+        continue;
       }
+      // Two cells at a time share the cube roots' chains of divisions.
+      int i = 0;
+      for (; i + 1 < ni; i += 2) {
+        flux::martinelli_scaled_radii(
+            radii(i, j, k), radii(i + 1, j, k), L.phi(i, j, k), L.phi(i + 1, j, k));
+      }
+      if (i < ni) L.phi(i, j, k) = flux::martinelli_scaled_radii(radii(i, j, k));
     }
   }
 }

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -256,6 +258,30 @@ TEST(Jst, MartinelliCubeRootFormAgreesWithTheGeneralOne) {
     EXPECT_NEAR(phi[1], martinelli_scaled_radius(l[1], l[0], l[2], z), 1e-13 * (1 + phi[1]));
     EXPECT_NEAR(phi[2], martinelli_scaled_radius(l[2], l[0], l[1], z), 1e-13 * (1 + phi[2]));
   }
+}
+
+// The time step scales two cells' radii at once, one in each lane: each cell gets exactly the bits
+// it gets alone, whatever its partner (zero, infinite or not a number included).
+TEST(Jst, MartinelliRadiiOfTwoCellsAreEachCellsOwn) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> radius(0.0, 50.0);
+  const double special[] = {0.0, INFINITY, std::nan(""), 1e-300};
+  for (int n = 0; n < 400; ++n) {
+    const Vec3 a(radius(rng), radius(rng), n % 7 == 0 ? special[n % 4] : radius(rng));
+    const Vec3 b(n % 5 == 0 ? special[n % 4] : radius(rng), radius(rng), radius(rng));
+    Vec3 phi_a;
+    Vec3 phi_b;
+    martinelli_scaled_radii(a, b, phi_a, phi_b);
+    const Vec3 alone_a = martinelli_scaled_radii(a);
+    const Vec3 alone_b = martinelli_scaled_radii(b);
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(phi_a[d]), std::bit_cast<std::uint64_t>(alone_a[d]));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(phi_b[d]), std::bit_cast<std::uint64_t>(alone_b[d]));
+    }
+  }
+  const Double2 roots = cube_root(Double2{27.0, 0.125});
+  EXPECT_NEAR(roots[0], 3.0, 1e-15);
+  EXPECT_NEAR(roots[1], 0.5, 1e-16);
 }
 
 }  // namespace
