@@ -104,12 +104,10 @@ int run_steady(const SteadyOptions& o) {
       omp_get_max_threads());
   std::fflush(stdout);
 
-  double first = 0.0;
   const int every = spec.output.progress_every;
   flow::ConvergencePace pace;
   const flow::SteadyOutcome out = solver->solve([&](const flow::CycleRecord& r) {
-    if (r.cycle == 1) first = r.residual;
-    const double drop = first > 0.0 && r.residual > 0.0 ? std::log10(first / r.residual) : 0.0;
+    const double drop = r.drop_orders;
     const double s = elapsed();
     pace.add(s, drop);
     if (r.cycle % every != 0 && r.cycle != 1) return;

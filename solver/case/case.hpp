@@ -95,12 +95,19 @@ struct NumericsSettings {  // case key: numerics
   bool operator==(const NumericsSettings&) const = default;
 };
 
+// What a steady solution's residual drop is measured from: the first cycle's residual, of
+// whatever state it starts from, or the free stream's on the same grid and attitude (an
+// absolute level: a restart from a converged solution stops at once, and every point of a sweep
+// converges to the same level). From the free stream the two are the same.
+enum class DropFromKind { kStart, kFreeStream };  // case values "start", "free-stream"
+
 struct SteadySettings {        // case key: steady (one steady solution)
   double phi_deg = 0.0;        // roll angle [deg], in [-90, 90]
   double delta_deg = 0.0;      // asymmetric elevon deflection [deg], in [-10, 10]
   int max_cycles = 1000;       // multigrid cycles at most
   double residual_drop = 6.0;  // stop after this many orders of density residual drop
-  std::string restart;         // HDF5 solution to start from ("" : the free stream)
+  DropFromKind drop_from = DropFromKind::kStart;
+  std::string restart;  // HDF5 solution to start from ("" : the free stream)
 
   bool operator==(const SteadySettings&) const = default;
 };

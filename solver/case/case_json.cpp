@@ -88,6 +88,7 @@ void fields(ConstOr<SteadySettings> auto& s, auto&& field) {
   field("delta_deg", s.delta_deg);
   field("max_cycles", s.max_cycles);
   field("residual_drop", s.residual_drop);
+  field("drop_from", s.drop_from);
   field("restart", s.restart);
 }
 
@@ -200,6 +201,8 @@ constexpr EnumName<SmootherKind> kSmootherNames[] = {{SmootherKind::kRk5, "rk5"}
                                                      {SmootherKind::kLuSgs, "lu-sgs"}};
 constexpr EnumName<InnerStartKind> kInnerStartNames[] = {
     {InnerStartKind::kPrevious, "previous"}, {InnerStartKind::kExtrapolated, "extrapolated"}};
+constexpr EnumName<DropFromKind> kDropFromNames[] = {{DropFromKind::kStart, "start"},
+                                                     {DropFromKind::kFreeStream, "free-stream"}};
 constexpr EnumName<CycleKind> kCycleNames[] = {{CycleKind::kV, "V"}, {CycleKind::kW, "W"}};
 constexpr EnumName<CouplingKind> kCouplingNames[] = {
     {CouplingKind::kTransferMatrix, "transfer-matrix"},
@@ -222,6 +225,7 @@ constexpr EnumName<SegmentKind> kSegmentNames[] = {
 std::span<const EnumName<SchemeKind>> names_of(SchemeKind) { return kSchemeNames; }
 std::span<const EnumName<SmootherKind>> names_of(SmootherKind) { return kSmootherNames; }
 std::span<const EnumName<CycleKind>> names_of(CycleKind) { return kCycleNames; }
+std::span<const EnumName<DropFromKind>> names_of(DropFromKind) { return kDropFromNames; }
 std::span<const EnumName<InnerStartKind>> names_of(InnerStartKind) { return kInnerStartNames; }
 std::span<const EnumName<CouplingKind>> names_of(CouplingKind) { return kCouplingNames; }
 std::span<const EnumName<SegmentKind>> names_of(SegmentKind) { return kSegmentNames; }

@@ -51,6 +51,9 @@ void SteadySolver::build(const grid::CoGridTopology& topology, Array3<Vec3> node
 }
 
 void SteadySolver::set_state(const Array3<Cons>& U) {
+  if (spec_.steady.drop_from == DropFromKind::kFreeStream && !free_stream_residual_) {
+    free_stream_residual_ = multigrid_->fine_residual();
+  }
   set_interior_state(multigrid_->finest(), U, "steady.restart");
 }
 
@@ -82,13 +85,13 @@ SteadyOutcome SteadySolver::solve(const std::function<void(const CycleRecord&)>&
       throw Diverged("steady: the residual is not finite at cycle " + std::to_string(cycle) +
                      " (lower numerics.cfl?)");
     }
-    if (cycle == 1) first = residual;
+    if (cycle == 1) first = free_stream_residual_.value_or(residual);
     const ForceCoefficients f = forces();
-    const CycleRecord record{cycle, residual, f.CL, f.Cl()};
+    out.residual_drop_orders = first > 0.0 && residual > 0.0 ? std::log10(first / residual) : 0.0;
+    const CycleRecord record{cycle, residual, f.CL, f.Cl(), out.residual_drop_orders};
     out.history.push_back(record);
     if (progress) progress(record);
     out.cycles = cycle;
-    out.residual_drop_orders = first > 0.0 && residual > 0.0 ? std::log10(first / residual) : 0.0;
     if (residual == 0.0 || out.residual_drop_orders >= spec_.steady.residual_drop) {
       out.converged = true;
       break;

@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "case/case.hpp"
@@ -23,12 +24,14 @@ struct CycleRecord {
   double residual = 0.0;  // RMS density residual of the cycle's first fine stage
   double CL = 0.0;
   double Cl = 0.0;
+  double drop_orders = 0.0;  // below the first residual, as SteadyOutcome's
 };
 
 struct SteadyOutcome {
   int cycles = 0;
-  double residual_drop_orders = 0.0;  // log10(first residual / last residual)
-  bool converged = false;             // the requested drop was reached
+  // log10(first residual / last residual), the first the free stream's with drop_from free-stream
+  double residual_drop_orders = 0.0;
+  bool converged = false;  // the requested drop was reached
   ForceCoefficients forces;
   std::vector<CycleRecord> history;
 };
@@ -43,7 +46,9 @@ class SteadySolver {
   // On these nodes (already deflected as they should be) of a grid with this topology.
   SteadySolver(const CaseSpec& spec, const grid::CoGridTopology& topology, Array3<Vec3> nodes);
 
-  // Starts from this state (the interior cells of the finest level) instead of the free stream.
+  // Starts from this state (the interior cells of the finest level) instead of the free stream;
+  // with steady.drop_from free-stream the free stream's residual is taken first, to measure the
+  // drop from.
   void set_state(const Array3<Cons>& U);
   Array3<Cons> state() const;
 
@@ -66,6 +71,7 @@ class SteadySolver {
 
   CaseSpec spec_;
   std::unique_ptr<time::Multigrid> multigrid_;
+  std::optional<double> free_stream_residual_;  // taken before a restart's state replaced it
 };
 
 }  // namespace rollsim::flow

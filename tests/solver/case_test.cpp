@@ -109,7 +109,7 @@ CaseSpec everything_changed() {
   c.numerics.smoother = SmootherKind::kLuSgs;
   c.numerics.lu_sgs = {12.5, 1.0 + 1.0 / 3.0};
   c.numerics.multigrid = {4, CycleKind::kV, 2, 1, 1.0 / 7.0};
-  c.steady = {5.5, -2.5, 12, 8.5, "start.h5"};
+  c.steady = {5.5, -2.5, 12, 8.5, DropFromKind::kFreeStream, "start.h5"};
   c.time = {0.1,
             10.3,
             7,

@@ -586,5 +586,40 @@ TEST(WingMultigrid, LuSgsConvergesTheUpwindScheme) {
   EXPECT_TRUE(out.converged) << out.residual_drop_orders << " orders in " << out.cycles;
 }
 
+// A restart measures its drop from its own first residual, or with drop_from free-stream from
+// the free stream's, the cold start's first: a restart from a solution converged 3 orders then
+// stops after one cycle, where from its own residual 10 cycles do not give it 3 orders more.
+TEST(WingRestart, DropFromTheFreeStreamStopsAConvergedRestartAtOnce) {
+  CaseSpec spec = coarse_case(10.0, 0.0, 200);
+  spec.steady.residual_drop = 3.0;
+  SteadySolver cold(spec);
+  const SteadyOutcome converged = cold.solve();
+  ASSERT_TRUE(converged.converged);
+
+  spec.steady.drop_from = DropFromKind::kFreeStream;
+  const SteadyOutcome cold_again = SteadySolver(spec).solve();  // from the free stream: the same
+  EXPECT_EQ(cold_again.cycles, converged.cycles);
+  EXPECT_EQ(cold_again.forces.CL, converged.forces.CL);
+
+  SteadySolver warm(spec);
+  warm.set_state(cold.state());
+  const SteadyOutcome at_once = warm.solve();
+  EXPECT_EQ(at_once.cycles, 1);
+  EXPECT_TRUE(at_once.converged);
+  EXPECT_GE(at_once.residual_drop_orders, converged.residual_drop_orders);
+  const double reference =
+      at_once.history.front().residual * std::pow(10.0, at_once.residual_drop_orders);
+  EXPECT_NEAR(reference, converged.history.front().residual, 1e-10 * reference);
+  EXPECT_EQ(at_once.history.front().drop_orders, at_once.residual_drop_orders);
+
+  spec.steady.drop_from = DropFromKind::kStart;
+  spec.steady.max_cycles = 10;
+  SteadySolver own(spec);
+  own.set_state(cold.state());
+  const SteadyOutcome from_own = own.solve();
+  EXPECT_FALSE(from_own.converged) << from_own.residual_drop_orders;
+  EXPECT_EQ(from_own.cycles, 10);
+}
+
 }  // namespace
 }  // namespace rollsim::flow
