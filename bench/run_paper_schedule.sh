@@ -12,7 +12,7 @@ set -euo pipefail
 source "$(dirname "$0")/bench_common.sh"
 bench_setup out/bench/run coarse medium -- "$@"
 
-echo "| case | wall [s] | first checkpoint [s] | checkpoint share | inner cycles per step | us per cell per step | phi(160) | phi(290) | phi(390) | peak after first ramp | final phi, C_l |"
+echo "| case | wall [s] | first checkpoint [s] | checkpoint share | inner cycles per step (steps at the limit) | us per cell per step | phi(160) | phi(290) | phi(390) | peak after first ramp | final phi, C_l |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 overrides=()
 for setting in ${SET:-}; do overrides+=(--set "$setting"); done
@@ -32,9 +32,9 @@ def at(t):
     return phi[min(range(len(tau)), key=lambda n: abs(tau[n] - t))]
 ramp = [n for n in range(len(tau)) if 26.9 <= tau[n] <= 157.0]
 peak = max(ramp, key=lambda n: phi[n])
-print("| %s | %.0f | %.1f | %.2f %% | %.1f | %.1f | %+.2f | %+.2f | %+.2f | %+.2f at tau %.1f | %+.2f, %+.5f |" % (
+print("| %s | %.0f | %.1f | %.2f %% | %.1f (%d) | %.1f | %+.2f | %+.2f | %+.2f | %+.2f at tau %.1f | %+.2f, %+.5f |" % (
     sys.argv[2], s["wall_s"], s["first_checkpoint_s"], 100 * s["checkpoint_share"],
-    s["inner_cycles_per_step"], s["us_per_cell_step"], at(160), at(290), at(390),
+    s["inner_cycles_per_step"], s["steps_at_inner_max_cycles"], s["us_per_cell_step"], at(160), at(290), at(390),
     phi[peak], tau[peak], s["phi_deg"], s["Cl"]))
 ' "$dir" "$case_name"
 done
