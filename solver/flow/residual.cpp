@@ -25,8 +25,8 @@ void update_time_step(FlowLevel& L, double cfl) {
   const grid::Metrics& m = g.metrics;
   const bool scaled = !std::holds_alternative<flux::Upwind>(L.scheme);
   const int ni = g.ci();
-  // The cell's radii (i, j, k); and its time step.
-  const auto radii = [&](int i, int j, int k) {
+  // Returns the cell's radii (i, j, k) and sets its time step.
+  const auto radii_setting_time_step = [&](int i, int j, int k) {
     const Prim& w = L.W(i, j, k);
     const Vec3 u = w.velocity();
     const double c = sound_speed(w, L.gas);
@@ -55,16 +55,18 @@ void update_time_step(FlowLevel& L, double cfl) {
   for (int k = 0; k < g.ck(); ++k) {
     for (int j = 0; j < g.cj(); ++j) {
       if (!scaled) {
-        for (int i = 0; i < ni; ++i) L.phi(i, j, k) = radii(i, j, k);
+        for (int i = 0; i < ni; ++i) L.phi(i, j, k) = radii_setting_time_step(i, j, k);
         continue;
       }
       // Two cells at a time share the cube roots' chains of divisions.
       int i = 0;
       for (; i + 1 < ni; i += 2) {
-        flux::martinelli_scaled_radii(
-            radii(i, j, k), radii(i + 1, j, k), L.phi(i, j, k), L.phi(i + 1, j, k));
+        flux::martinelli_scaled_radii(radii_setting_time_step(i, j, k),
+                                      radii_setting_time_step(i + 1, j, k),
+                                      L.phi(i, j, k),
+                                      L.phi(i + 1, j, k));
       }
-      if (i < ni) L.phi(i, j, k) = flux::martinelli_scaled_radii(radii(i, j, k));
+      if (i < ni) L.phi(i, j, k) = flux::martinelli_scaled_radii(radii_setting_time_step(i, j, k));
     }
   }
 }

@@ -36,6 +36,9 @@ namespace {
   return c;
 }
 
+// How long a sweep's thread polls its neighbour slab before it yields the core.
+constexpr int kSpinsBeforeYield = 1000;
+
 // Runs cell(i, j, k) over every cell, each after all of its lower neighbours (forward) or all
 // of its upper ones (backward), which is all that fixes a Gauss-Seidel sweep's result: the
 // threads share the k range in slabs and pipeline over the j planes, thread t starting plane j
@@ -44,8 +47,6 @@ namespace {
 // j + k, which need a barrier after each of nj + nk - 1 fronts, the threads wait only on their
 // neighbour slab and at most once per plane. The O closure's and the wake cut's connections join
 // two j planes of one slab, the lower j the lower neighbour, so the plane order covers them too.
-constexpr int kSpinsBeforeYield = 1000;
-
 template <class CellFn>
 void pipelined_sweep(int ni, int nj, int nk, bool forward, CellFn&& cell) {
   const std::size_t cells = static_cast<std::size_t>(ni) * nj * nk;
