@@ -7,7 +7,7 @@
 namespace rollsim::server {
 namespace {
 
-OutcomeRow row_of(const dynamics::Outcome& o) {
+OutcomeRow row_of(const dynamics::Outcome& o, int steps_at_inner_max_cycles) {
   OutcomeRow r;
   r.kind = dynamics::to_string(o.kind);
   if (o.segment >= 0) r.segment = o.segment;
@@ -19,8 +19,10 @@ OutcomeRow row_of(const dynamics::Outcome& o) {
   r.phi_eq_deg = o.phi_eq_deg;
   r.breakdown_port_x = o.breakdown_port_x;
   r.breakdown_starboard_x = o.breakdown_starboard_x;
-  r.figures = {
-      {"samples", o.samples}, {"amplitude_deg", o.amplitude_deg}, {"max_rate", o.max_rate}};
+  r.figures = {{"samples", o.samples},
+               {"amplitude_deg", o.amplitude_deg},
+               {"max_rate", o.max_rate},
+               {"steps_at_inner_max_cycles", steps_at_inner_max_cycles}};
   if (o.fit) {
     const dynamics::DampedFit& f = *o.fit;
     r.figures["fit"] = {{"phi_eq_deg", f.phi_eq_deg},
@@ -47,7 +49,10 @@ std::vector<OutcomeRow> classify_history(const CaseSpec& spec,
   std::vector<OutcomeRow> rows;
   for (const dynamics::Outcome& o : dynamics::classify_equilibria(history, schedule.segments())) {
     if (diverged && o.kind == dynamics::OutcomeKind::kEnd) continue;
-    rows.push_back(row_of(o));
+    // A window whose steps ran out of inner cycles rests on less converged flows.
+    const int at_limit = flow::steps_at_inner_max_cycles(
+        dynamics::records_in(history, o.tau_start, o.tau_end), spec.time.inner_max_cycles);
+    rows.push_back(row_of(o, at_limit));
   }
   if (diverged) {
     OutcomeRow end;
@@ -57,7 +62,9 @@ std::vector<OutcomeRow> classify_history(const CaseSpec& spec,
     end.delta_deg = history.empty() ? 0.0 : history.back().delta_deg;
     end.classification = "flow-diverged";
     end.branch = "unknown";
-    end.figures = {{"samples", history.size()}};
+    end.figures = {{"samples", history.size()},
+                   {"steps_at_inner_max_cycles",
+                    flow::steps_at_inner_max_cycles(history, spec.time.inner_max_cycles)}};
     end.rule = "flow-diverged: " + *diverged;
     rows.push_back(std::move(end));
   }

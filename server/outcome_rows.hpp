@@ -13,7 +13,8 @@
 
 namespace rollsim::server {
 
-// One row per hold the history reaches and one for the end. When the flow diverged
+// One row per hold the history reaches and one for the end; its figures count the window's steps
+// that used all time.inner_max_cycles (steps_at_inner_max_cycles). When the flow diverged
 // (`diverged` holds the solver's message) the end is classified "flow-diverged" instead, a
 // numerical result of the case: the rule quotes the message.
 std::vector<OutcomeRow> classify_history(const CaseSpec& spec,

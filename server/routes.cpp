@@ -409,12 +409,16 @@ void HttpService::Impl::add_routes() {
        }});
   routes.push_back({"GET",
                     "/api/runs/{id}",
-                    "One run: state, progress, case, attempts",
+                    "One run: state, progress, case, attempts, and the stored steps that used "
+                    "all of the case's time.inner_max_cycles",
                     {},
                     [db](const httplib::Request& req, httplib::Response& res) {
                       auto d = db();
-                      const auto r = StudyStore(*d).run(id_of(req));
+                      auto r = StudyStore(*d).run(id_of(req));
                       if (!r) throw ApiError(404, "Not found", "no run " + req.matches[1].str());
+                      (*r)["steps_at_inner_max_cycles"] = flow::steps_at_inner_max_cycles(
+                          ResultStore(*d).history(id_of(req)),
+                          parse_case((*r)["case"]).time.inner_max_cycles);
                       send_json(res, *r);
                     }});
   routes.push_back(

@@ -342,6 +342,12 @@ function outcomeLabel(o) {
   return `${where}: ${o.classification}${eq}`;
 }
 
+// Steps whose inner cycles ran out may have stopped short of their convergence: flagged.
+function innerLimitText(count, steps, maxCycles) {
+  const text = `${count ?? 0} of ${steps} (at ${maxCycles} cycles)`;
+  return count > 0 ? el('span', { class: 'inner-limit' }, text) : text;
+}
+
 function outcomeTable(withRun) {
   const headers = [...(withRun ? ['Run', 'Parameters'] : []), 'Kind', 'τ window', 'δ [deg]',
     'Classification', 'Branch', 'φ_eq [deg]', 'Breakdown port / starboard [x/c_r]', 'Rule'];
@@ -360,7 +366,10 @@ function outcomeTable(withRun) {
         o.branch,
         num(o.phi_eq_deg, 2),
         `${num(o.breakdown_port_x)} / ${num(o.breakdown_starboard_x)}`,
-        el('span', { class: 'rule' }, o.rule),
+        el('span', { class: 'rule' }, o.rule,
+          o.figures?.steps_at_inner_max_cycles > 0 ? el('span', { class: 'inner-limit' },
+            ` (${o.figures.steps_at_inner_max_cycles} of ${o.figures.samples} steps used all ` +
+            'inner cycles)') : null),
       ]);
     },
   };
@@ -851,6 +860,8 @@ function runView(root, life, runId) {
       ['ETA', run.state === 'running' ? duration(run.eta_s) : '–'],
       ['φ [deg]', num(run.phi_deg, 2)], ['Outcome', run.outcome || '–'],
       ['Branch', run.branch || '–'], ['φ_eq [deg]', num(run.phi_eq_deg, 2)],
+      ...(isDatabase(run) ? [] : [['Steps at inner max cycles', innerLimitText(
+        run.steps_at_inner_max_cycles, run.step, run.case.time.inner_max_cycles)]]),
       ['Attempts spent', `${run.attempts} of ${run.max_attempts}`], ['Worker', run.worker || '–'],
       ['Case', `${run.case.name}, grid ${run.case.grid.preset}`],
       ...(tableFrom ? [['Table from', el('a', { href: `#/databases/${tableFrom}` },

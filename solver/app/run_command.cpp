@@ -69,14 +69,6 @@ void print_progress(const flow::StepRecord& r, int steps_total, double wall_s, d
   std::fflush(stdout);
 }
 
-// The steps whose inner cycles ran out, which may have stopped short of their convergence: from
-// the history, so that a resumed run counts the steps before its checkpoint too.
-int steps_at_inner_max_cycles(const std::vector<flow::StepRecord>& history, int inner_max_cycles) {
-  return static_cast<int>(std::ranges::count_if(history, [&](const flow::StepRecord& r) {
-    return r.step > 0 && r.inner_cycles >= inner_max_cycles;
-  }));
-}
-
 // The steady start, or the newest usable checkpoint of the directory.
 std::unique_ptr<run::SteppedRun> start_or_resume(const CaseSpec& spec,
                                                  const RunOptions& o,
@@ -165,7 +157,9 @@ int run(const RunOptions& o) {
   }
 
   const flow::StepRecord& last = sim.state().history.back();
-  const int at_limit = steps_at_inner_max_cycles(sim.state().history, spec.time.inner_max_cycles);
+  // From the history, so that a resumed run counts the steps before its checkpoint too.
+  const int at_limit =
+      flow::steps_at_inner_max_cycles(sim.state().history, spec.time.inner_max_cycles);
   if (at_limit > 0) {
     std::fprintf(stderr,
                  "run: warning: %d of %d steps used all %d inner cycles (time.inner_max_cycles) "

@@ -62,17 +62,6 @@ std::string at(double tau) {
   return text;
 }
 
-// Records whose tau is in [t0, t1], with a rounding margin so that a record on the boundary of a
-// hold (tau = step * dtau) counts.
-std::span<const StepRecord> records_in(const std::vector<StepRecord>& h, double t0, double t1) {
-  const double eps = 1e-9 * std::max(1.0, std::abs(t1));
-  const auto first = std::lower_bound(
-      h.begin(), h.end(), t0 - eps, [](const StepRecord& r, double t) { return r.tau < t; });
-  const auto last = std::upper_bound(
-      first, h.end(), t1 + eps, [](double t, const StepRecord& r) { return t < r.tau; });
-  return {first, last};
-}
-
 // Zero crossings of d (linear interpolation) and the largest |d| of each complete half cycle
 // between two crossings, with its time.
 struct Crossings {
@@ -454,6 +443,15 @@ Outcome classify_window(const std::vector<StepRecord>& history,
 }
 
 }  // namespace
+
+std::span<const StepRecord> records_in(const std::vector<StepRecord>& h, double t0, double t1) {
+  const double eps = 1e-9 * std::max(1.0, std::abs(t1));
+  const auto first = std::lower_bound(
+      h.begin(), h.end(), t0 - eps, [](const StepRecord& r, double t) { return r.tau < t; });
+  const auto last = std::upper_bound(
+      first, h.end(), t1 + eps, [](double t, const StepRecord& r) { return t < r.tau; });
+  return {first, last};
+}
 
 void EquilibriumSettings::validate() const {
   check_above("hold_window_fraction", hold_window_fraction, 0.0);

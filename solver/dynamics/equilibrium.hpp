@@ -53,6 +53,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -130,6 +131,12 @@ struct Outcome {
 
   bool operator==(const Outcome&) const = default;
 };
+
+// The records of a history in increasing tau whose tau is in the window [t0, t1], with a rounding
+// margin so that a record on the boundary of a hold (tau = step * dtau) counts.
+std::span<const flow::StepRecord> records_in(const std::vector<flow::StepRecord>& history,
+                                             double t0,
+                                             double t1);
 
 // One outcome per hold segment the history reaches (in schedule order), then the end of the run.
 // The history must be in increasing tau (std::invalid_argument otherwise); settings are

@@ -5,7 +5,9 @@
 // swept volumes are recomputed exactly from the two poses.
 #pragma once
 
+#include <algorithm>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "core/array3.hpp"
@@ -41,6 +43,14 @@ struct StepRecord {
 
   bool operator==(const StepRecord&) const = default;
 };
+
+// The steps of `history` that used all time.inner_max_cycles and so may have stopped short of
+// their inner convergence (step 0, the start, has no inner cycles).
+inline int steps_at_inner_max_cycles(std::span<const StepRecord> history, int inner_max_cycles) {
+  return static_cast<int>(std::ranges::count_if(history, [&](const StepRecord& r) {
+    return r.step > 0 && r.inner_cycles >= inner_max_cycles;
+  }));
+}
 
 struct SimulationState {
   int step = 0;                     // physical steps taken; tau = step * time.dtau

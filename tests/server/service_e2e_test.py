@@ -203,6 +203,17 @@ def test_study_lifecycle(home):
             kinds = [o["kind"] for o in outcomes]
             check(kinds[-1] == "end" and "hold" in kinds, f"outcomes {kinds}")
             check(all(o["rule"] for o in outcomes), "every outcome says why")
+            # The steps that ran out of inner cycles, of the run and of each outcome's window.
+            limit = full["case"]["time"]["inner_max_cycles"]
+            at_limit = [r for r in history if r["step"] > 0 and r["inner_cycles"] >= limit]
+            check(at_limit and full["steps_at_inner_max_cycles"] == len(at_limit),
+                  f"run {run['id']}: {full['steps_at_inner_max_cycles']} steps at the inner "
+                  f"limit, the history has {len(at_limit)}")
+            for o in outcomes:
+                inside = [r for r in at_limit
+                          if o["tau_start"] - 1e-9 <= r["tau"] <= o["tau_end"] + 1e-9]
+                check(o["figures"]["steps_at_inner_max_cycles"] == len(inside),
+                      f"{o['kind']} {o['tau_start']}-{o['tau_end']}: {o['figures']}")
             check(full["outcome"] == outcomes[-1]["classification"], "run carries its end outcome")
             reclassified = json.loads(server.post(f"/api/runs/{run['id']}/classify")[2])
             check(reclassified["outcomes"] == outcomes, "classify recomputes the same outcomes")
