@@ -3,7 +3,8 @@
 // free stream at phi = 0: microseconds per cell per W cycle (3 levels) and per fine-grid
 // pseudo-time step, for the three schemes, both smoothers and 1 and 2 threads, and the resident
 // memory of the solver per cell. Arguments: scheme (0 jst, 1 roe-muscl, 2 jst-matrix), threads,
-// smoother (0 RK5, 1 LU-SGS).
+// smoother (0 RK5, 1 LU-SGS). And the machine's memory bandwidth, to set the cycle's traffic
+// against.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 #include <sys/resource.h>
@@ -11,6 +12,7 @@
 #include <chrono>
 #include <iterator>
 #include <memory>
+#include <vector>
 
 #include "flow/steady.hpp"
 #include "time/rk5.hpp"
@@ -92,6 +94,34 @@ BENCHMARK(BM_PaperFineStep)
     ->ArgNames({"scheme", "threads", "smoother"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(4)
+    ->UseRealTime();
+
+// The memory bandwidth a kernel of this machine can draw, for comparison with the cycle's
+// traffic: the triad a = b + s c over arrays of four times the paper grid's states (46 MB each,
+// beyond the last-level cache), in GB/s of the 24 bytes per element the loop names (a store also
+// reads its line first, so the bus carries a third more).
+void BM_MemoryTriad(benchmark::State& state) {
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+  const std::size_t n = static_cast<std::size_t>(4 * 5 * kCells);
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  const auto start = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+#pragma omp parallel for
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 0.5 * c[i];
+    benchmark::DoNotOptimize(a.data());
+    benchmark::ClobberMemory();
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  state.counters["GB_per_s"] =
+      24.0 * static_cast<double>(n) * static_cast<double>(state.iterations()) / seconds / 1e9;
+}
+BENCHMARK(BM_MemoryTriad)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(20)
     ->UseRealTime();
 
 }  // namespace
