@@ -276,11 +276,11 @@ test('the page over a real server', { timeout: 600_000 }, async (t) => {
     // The steps that ran out of inner cycles, as the stored history counts them.
     const run = await getJson(`${server.url}/api/runs/1`);
     const { rows } = await getJson(`${server.url}/api/runs/1/history`);
-    const atLimit = rows.filter((r) => r.step > 0 &&
-      r.inner_cycles >= run.case.time.inner_max_cycles).length;
+    const limit = run.case.time.inner_max_cycles;
+    const atLimit = rows.filter((r) => r.step > 0 && r.inner_cycles >= limit).length;
     assert.equal(run.steps_at_inner_max_cycles, atLimit);
     assert.match(await page.locator('.summary').first().textContent(),
-      new RegExp(`Steps at inner max cycles\\s*${atLimit} of ${STEPS} \\(at 4 cycles\\)`));
+      new RegExp(`Steps at inner max cycles\\s*${atLimit} of ${STEPS} \\(at ${limit} cycles\\)`));
   });
 
   await t.test('the surface C_p map', async () => {
