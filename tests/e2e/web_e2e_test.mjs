@@ -407,6 +407,10 @@ test('the page over a real server', { timeout: 600_000 }, async (t) => {
     await page.setViewportSize({ width: 600, height: 900 });
     const columns = await page.$eval('.plots', (p) => getComputedStyle(p).gridTemplateColumns);
     assert.equal(columns.split(' ').length, 1, `one column: ${columns}`);
+    // The plots follow the new width through a resize observer, a frame or more later: wait for
+    // the layout to settle (a loaded machine once measured it at 616 px), then check it.
+    await page.waitForFunction(() => document.documentElement.scrollWidth <= 600, null,
+      { timeout: 5000 }).catch(() => {});  // the assertion below reports the width
     const width = await page.evaluate(() => document.documentElement.scrollWidth);
     assert.ok(width <= 600, `no sideways scrolling (${width} px)`);
   });
