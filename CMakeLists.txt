@@ -5,6 +5,7 @@ project(rollsim VERSION 0.1.0 LANGUAGES C CXX)
 option(ROLLSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ROLLSIM_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(ROLLSIM_TESTS "Build the tests in tests/" ON)
+option(ROLLSIM_AVX2 "Compile for AVX2: the four-cell kernels' vectors fill one register" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -14,6 +15,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# No fused multiply-adds: they round differently from a multiply and an add, so the results would
+# depend on the instruction set, and the four-cell kernels (core/lanes.hpp) would not give the
+# bits of the one-cell arithmetic they stand for.
+add_compile_options(-ffp-contract=off)
+if(ROLLSIM_AVX2)
+  add_compile_options(-mavx2)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -33,7 +41,9 @@ target_compile_options(rollsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Werr
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>
   # GCC 12 to 14 with -fsanitize=address report std::regex's own state as maybe uninitialized
   # (GCC bug 105616); the release build keeps the warning.
-  $<$<AND:$<BOOL:${ROLLSIM_SANITIZE}>,$<CXX_COMPILER_ID:GNU>>:-Wno-maybe-uninitialized>)
+  $<$<AND:$<BOOL:${ROLLSIM_SANITIZE}>,$<CXX_COMPILER_ID:GNU>>:-Wno-maybe-uninitialized>
+  # Without AVX GCC notes that four-double vectors pass differently; they never cross a library.
+  $<$<NOT:$<BOOL:${ROLLSIM_AVX2}>>:-Wno-psabi>)
 
 if(ROLLSIM_SANITIZE)
   # Line tables are all a sanitizer report needs; full debug information doubled the build.

@@ -24,6 +24,7 @@ add_executable(rollsim_solver_tests
   solver/roe_test.cpp
   solver/state_test.cpp
   solver/stretching_test.cpp
+  solver/time_step_test.cpp
 )
 target_link_libraries(rollsim_solver_tests PRIVATE rollsim_io GTest::gtest_main rollsim_warnings)
 gtest_discover_tests(rollsim_solver_tests

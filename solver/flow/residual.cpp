@@ -2,71 +2,92 @@
 #include "flow/residual.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
+#include "core/lanes.hpp"
 #include "core/parallel.hpp"
 #include "flow/residual_sweep.hpp"
 
 namespace rollsim::flow {
 namespace {
 
+// a . b in the order of Eigen's Vec3::dot, ((a0 b0 + a1 b1) + a2 b2).
+Lanes dot(const Vec3Lanes& a, const Vec3Lanes& b) {
+  return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
+}
+
 // The spectral radius of a cell in one direction: the larger of its two faces',
 // |u . S - x_t . S| + c |S|, so that a cell beside a collapsed face (the apex line) is not
 // credited with half its open face. The cell's sound speed c is passed in, computed once.
-double cell_radius(const Vec3& u, double c, const Vec3& s0, const Vec3& s1, double g0, double g1) {
-  return std::max(std::abs(u.dot(s0) - g0) + c * s0.norm(),
-                  std::abs(u.dot(s1) - g1) + c * s1.norm());
+Lanes cell_radius(
+    const Vec3Lanes& u, Lanes c, const Vec3Lanes& s0, const Vec3Lanes& s1, Lanes g0, Lanes g1) {
+  return larger(magnitude(dot(u, s0) - g0) + c * square_root(dot(s0, s0)),
+                magnitude(dot(u, s1) - g1) + c * square_root(dot(s1, s1)));
 }
 
 }  // namespace
 
+// Four cells of a row at a time (the last group of a row repeats its last cell in the lanes
+// past the end, which are not stored): the cube roots of the radii's scaling are chains of
+// divisions whose latency the lanes share.
 void update_time_step(FlowLevel& L, double cfl) {
   const grid::Block& g = L.block;
   const grid::Metrics& m = g.metrics;
   const bool scaled = !std::holds_alternative<flux::Upwind>(L.scheme);
+  const bool moving = !g.face_speed.empty();
   const int ni = g.ci();
-  // Returns the cell's radii (i, j, k) and sets its time step.
-  const auto radii_setting_time_step = [&](int i, int j, int k) {
-    const Prim& w = L.W(i, j, k);
-    const Vec3 u = w.velocity();
-    const double c = sound_speed(w, L.gas);
-    const Vec3 lambda(cell_radius(u,
-                                  c,
-                                  m.face_i(i, j, k),
-                                  m.face_i(i + 1, j, k),
-                                  g.speed_i(i, j, k),
-                                  g.speed_i(i + 1, j, k)),
-                      cell_radius(u,
-                                  c,
-                                  m.face_j(i, j, k),
-                                  m.face_j(i, j + 1, k),
-                                  g.speed_j(i, j, k),
-                                  g.speed_j(i, j + 1, k)),
-                      cell_radius(u,
-                                  c,
-                                  m.face_k(i, j, k),
-                                  m.face_k(i, j, k + 1),
-                                  g.speed_k(i, j, k),
-                                  g.speed_k(i, j, k + 1)));
-    L.dt_over_volume(i, j, k) = cfl / (lambda[0] + lambda[1] + lambda[2]);
-    return lambda;
-  };
 #pragma omp parallel for if (worth_threads(m.volume.size()))
   for (int k = 0; k < g.ck(); ++k) {
     for (int j = 0; j < g.cj(); ++j) {
-      if (!scaled) {
-        for (int i = 0; i < ni; ++i) L.phi(i, j, k) = radii_setting_time_step(i, j, k);
-        continue;
+      for (int i = 0; i < ni; i += kLanes) {
+        std::array<int, kLanes> cell;
+        for (int l = 0; l < kLanes; ++l) cell[l] = std::min(i + l, ni - 1);
+        const auto gather = [&](const auto& value) {
+          return Lanes{value(cell[0]), value(cell[1]), value(cell[2]), value(cell[3])};
+        };
+        // The faces (and their speeds) of the lanes' cells offset by (di, dj, dk).
+        const auto faces = [&](const Array3<Vec3>& f, int di, int dj, int dk) {
+          Vec3Lanes s;
+          for (int d = 0; d < 3; ++d) {
+            s.c[d] = gather([&](int n) { return f(n + di, j + dj, k + dk)[d]; });
+          }
+          return s;
+        };
+        const auto speeds = [&](const Array3<double>& f, int di, int dj, int dk) {
+          return moving ? gather([&](int n) { return f(n + di, j + dj, k + dk); }) : Lanes{};
+        };
+        Vec3Lanes u;
+        for (int d = 0; d < 3; ++d) u.c[d] = gather([&](int n) { return L.W(n, j, k)[1 + d]; });
+        const Lanes p = gather([&](int n) { return L.W(n, j, k).p(); });
+        const Lanes rho = gather([&](int n) { return L.W(n, j, k).rho(); });
+        const Lanes c = square_root(L.gas.gamma * p / rho);  // as sound_speed
+        const grid::FaceScalars& v = g.face_speed;
+        const Vec3Lanes lambda{{cell_radius(u,
+                                            c,
+                                            faces(m.face_i, 0, 0, 0),
+                                            faces(m.face_i, 1, 0, 0),
+                                            speeds(v.i, 0, 0, 0),
+                                            speeds(v.i, 1, 0, 0)),
+                                cell_radius(u,
+                                            c,
+                                            faces(m.face_j, 0, 0, 0),
+                                            faces(m.face_j, 0, 1, 0),
+                                            speeds(v.j, 0, 0, 0),
+                                            speeds(v.j, 0, 1, 0)),
+                                cell_radius(u,
+                                            c,
+                                            faces(m.face_k, 0, 0, 0),
+                                            faces(m.face_k, 0, 0, 1),
+                                            speeds(v.k, 0, 0, 0),
+                                            speeds(v.k, 0, 0, 1))}};
+        const Lanes dt_over_volume = cfl / ((lambda[0] + lambda[1]) + lambda[2]);
+        const Vec3Lanes phi = scaled ? flux::martinelli_scaled_radii(lambda) : lambda;
+        for (int l = 0; l < kLanes && i + l < ni; ++l) {
+          L.dt_over_volume(i + l, j, k) = dt_over_volume[l];
+          L.phi(i + l, j, k) = Vec3(phi[0][l], phi[1][l], phi[2][l]);
+        }
       }
-      // Two cells at a time share the cube roots' chains of divisions.
-      int i = 0;
-      for (; i + 1 < ni; i += 2) {
-        flux::martinelli_scaled_radii(radii_setting_time_step(i, j, k),
-                                      radii_setting_time_step(i + 1, j, k),
-                                      L.phi(i, j, k),
-                                      L.phi(i + 1, j, k));
-      }
-      if (i < ni) L.phi(i, j, k) = flux::martinelli_scaled_radii(radii_setting_time_step(i, j, k));
     }
   }
 }

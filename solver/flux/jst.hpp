@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/lanes.hpp"
 #include "core/state.hpp"
 #include "core/vec3.hpp"
 
@@ -170,52 +171,41 @@ inline double martinelli_scaled_radius(double lambda_dir,
                           (std::pow(lambda_other1, zeta) + std::pow(lambda_other2, zeta));
 }
 
-// Two doubles in one SSE2 register (GCC's vector extension): each operation acts lane by lane
-// with the scalar instruction's IEEE rounding, so a lane gives the bits its scalar code would.
-using Double2 = double __attribute__((vector_size(16)));
-using Bits2 = std::uint64_t __attribute__((vector_size(16)));
-
 // The cube root of x >= 0 (NaN and infinity returned as they are) to a few units in the last
 // place: a first guess from the exponent bits divided by three (within 4 %), then three Halley
 // steps, each of which cubes the relative error. libm's cbrt, exact to the last bit, cost as
-// much as the rest of the time-step update. Two at a time: the Halley steps are a chain of
-// dependent divisions, whose latency the two lanes share.
-inline Double2 cube_root(Double2 x) {
+// much as the rest of the time-step update. Four at a time: the Halley steps are a chain of
+// dependent divisions, whose latency the lanes share.
+inline Lanes cube_root(Lanes x) {
   constexpr std::uint64_t kThirdOfTheExponentBias = 0x2A9F7893782DA1CEull;
-  const Bits2 guess = std::bit_cast<Bits2>(x) / 3 + kThirdOfTheExponentBias;
-  Double2 y = std::bit_cast<Double2>(guess);
+  const LaneBits guess = std::bit_cast<LaneBits>(x) / 3 + kThirdOfTheExponentBias;
+  Lanes y = std::bit_cast<Lanes>(guess);
   for (int step = 0; step < 3; ++step) {
-    const Double2 y3 = y * y * y;
+    const Lanes y3 = y * y * y;
     y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
   }
   const auto finite = (x - x) == 0.0;  // false for infinity and NaN
   return (x != 0.0 && finite) ? y : x;
 }
 
-inline double cube_root(double x) { return cube_root(Double2{x, x})[0]; }
+inline double cube_root(double x) { return cube_root(broadcast(x))[0]; }
 
-// The three scaled radii (phi_i, phi_j, phi_k) of two cells a and b for zeta = 2/3, from three
-// cube roots instead of six powers: lambda^(1/3) = c, lambda^(2/3) = c^2. Agrees with
+// The three scaled radii (phi_i, phi_j, phi_k) of four cells for zeta = 2/3, from three cube
+// roots instead of six powers: lambda^(1/3) = c, lambda^(2/3) = c^2. Agrees with
 // martinelli_scaled_radius(..., kMartinelliZeta) to round-off (tests/solver/jst_test.cpp).
-inline void martinelli_scaled_radii(const Vec3& a, const Vec3& b, Vec3& phi_a, Vec3& phi_b) {
-  const Double2 li{a[0], b[0]};
-  const Double2 lj{a[1], b[1]};
-  const Double2 lk{a[2], b[2]};
-  const Double2 ci = cube_root(li);
-  const Double2 cj = cube_root(lj);
-  const Double2 ck = cube_root(lk);
-  const Double2 pi = li + ci * (cj * cj + ck * ck);
-  const Double2 pj = lj + cj * (ci * ci + ck * ck);
-  const Double2 pk = lk + ck * (ci * ci + cj * cj);
-  phi_a = Vec3(pi[0], pj[0], pk[0]);
-  phi_b = Vec3(pi[1], pj[1], pk[1]);
+inline Vec3Lanes martinelli_scaled_radii(const Vec3Lanes& lambda) {
+  const Lanes ci = cube_root(lambda[0]);
+  const Lanes cj = cube_root(lambda[1]);
+  const Lanes ck = cube_root(lambda[2]);
+  return {{lambda[0] + ci * (cj * cj + ck * ck),
+           lambda[1] + cj * (ci * ci + ck * ck),
+           lambda[2] + ck * (ci * ci + cj * cj)}};
 }
 
 inline Vec3 martinelli_scaled_radii(const Vec3& lambda) {
-  Vec3 phi;
-  Vec3 unused;
-  martinelli_scaled_radii(lambda, lambda, phi, unused);
-  return phi;
+  const Vec3Lanes phi = martinelli_scaled_radii(
+      Vec3Lanes{{broadcast(lambda[0]), broadcast(lambda[1]), broadcast(lambda[2])}});
+  return Vec3(phi[0][0], phi[1][0], phi[2][0]);
 }
 
 }  // namespace rollsim::flux

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -260,28 +261,34 @@ TEST(Jst, MartinelliCubeRootFormAgreesWithTheGeneralOne) {
   }
 }
 
-// The time step scales two cells' radii at once, one in each lane: each cell gets exactly the bits
-// it gets alone, whatever its partner (zero, infinite or not a number included).
-TEST(Jst, MartinelliRadiiOfTwoCellsAreEachCellsOwn) {
+// The time step scales four cells' radii at once, one in each lane: each cell gets exactly the
+// bits it gets alone, whatever its neighbours in the other lanes (zero, infinite or not a number
+// included).
+TEST(Jst, MartinelliRadiiOfFourCellsAreEachCellsOwn) {
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> radius(0.0, 50.0);
   const double special[] = {0.0, INFINITY, std::nan(""), 1e-300};
   for (int n = 0; n < 400; ++n) {
-    const Vec3 a(radius(rng), radius(rng), n % 7 == 0 ? special[n % 4] : radius(rng));
-    const Vec3 b(n % 5 == 0 ? special[n % 4] : radius(rng), radius(rng), radius(rng));
-    Vec3 phi_a;
-    Vec3 phi_b;
-    martinelli_scaled_radii(a, b, phi_a, phi_b);
-    const Vec3 alone_a = martinelli_scaled_radii(a);
-    const Vec3 alone_b = martinelli_scaled_radii(b);
-    for (int d = 0; d < 3; ++d) {
-      EXPECT_EQ(std::bit_cast<std::uint64_t>(phi_a[d]), std::bit_cast<std::uint64_t>(alone_a[d]));
-      EXPECT_EQ(std::bit_cast<std::uint64_t>(phi_b[d]), std::bit_cast<std::uint64_t>(alone_b[d]));
+    std::array<Vec3, kLanes> cells;
+    for (int l = 0; l < kLanes; ++l) {
+      const auto pick = [&](int every) {
+        return (n + l) % every == 0 ? special[(n + l) % 4] : radius(rng);
+      };
+      cells[l] = Vec3(pick(5 + l), radius(rng), pick(7));
+    }
+    const Vec3Lanes phi = martinelli_scaled_radii(load_lanes(cells.data()));
+    for (int l = 0; l < kLanes; ++l) {
+      const Vec3 alone = martinelli_scaled_radii(cells[l]);
+      for (int d = 0; d < 3; ++d) {
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(phi[d][l]), std::bit_cast<std::uint64_t>(alone[d]))
+            << "lane " << l << ", direction " << d;
+      }
     }
   }
-  const Double2 roots = cube_root(Double2{27.0, 0.125});
+  const Lanes roots = cube_root(Lanes{27.0, 0.125, 1e-300, 8.0});
   EXPECT_NEAR(roots[0], 3.0, 1e-15);
   EXPECT_NEAR(roots[1], 0.5, 1e-16);
+  EXPECT_NEAR(roots[3], 2.0, 1e-15);
 }
 
 }  // namespace

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+// Four doubles in one vector (GCC's vector extension), for kernels that run on four cells at once.
+// Each operation acts lane by lane with the scalar instruction's IEEE rounding (the build turns
+// off fused multiply-adds, -ffp-contract=off), so a lane gives the bits the same arithmetic on
+// doubles gives.
+#pragma once
+
+#include <immintrin.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+#include "core/vec3.hpp"
+
+namespace rollsim {
+
+inline constexpr int kLanes = 4;
+using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
+using LaneBits = std::uint64_t __attribute__((vector_size(kLanes * sizeof(double))));
+
+inline Lanes broadcast(double x) { return Lanes{x, x, x, x}; }
+
+// The correctly rounded square root, as std::sqrt.
+inline Lanes square_root(Lanes x) {
+#if defined(__AVX__)
+  return _mm256_sqrt_pd(x);
+#else
+  return Lanes{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])};
+#endif
+}
+
+// |x| by its sign bit, as std::abs: -0 gives +0.
+inline Lanes magnitude(Lanes x) {
+  constexpr std::uint64_t kAllButSign = ~(std::uint64_t{1} << 63);
+  return std::bit_cast<Lanes>(std::bit_cast<LaneBits>(x) & kAllButSign);
+}
+
+// std::max's rule, a < b ? b : a, lane by lane.
+inline Lanes larger(Lanes a, Lanes b) { return a < b ? b : a; }
+
+// Three components of four cells or faces.
+struct Vec3Lanes {
+  Lanes c[3];
+  Lanes operator[](int d) const { return c[d]; }
+};
+
+// Four consecutive 3-vectors.
+inline Vec3Lanes load_lanes(const Vec3* first) {
+  Vec3Lanes r;
+  for (int d = 0; d < 3; ++d) r.c[d] = Lanes{first[0][d], first[1][d], first[2][d], first[3][d]};
+  return r;
+}
+
+}  // namespace rollsim
