@@ -45,6 +45,21 @@ struct Vec3Lanes {
   Lanes operator[](int d) const { return c[d]; }
 };
 
+inline Vec3Lanes operator+(const Vec3Lanes& a, const Vec3Lanes& b) {
+  return {{a[0] + b[0], a[1] + b[1], a[2] + b[2]}};
+}
+inline Vec3Lanes operator-(const Vec3Lanes& a, const Vec3Lanes& b) {
+  return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}};
+}
+
+// a . b and a x b in the orders of Eigen's Vec3::dot and Vec3::cross.
+inline Lanes dot(const Vec3Lanes& a, const Vec3Lanes& b) {
+  return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
+}
+inline Vec3Lanes cross(const Vec3Lanes& a, const Vec3Lanes& b) {
+  return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+}
+
 // Four consecutive 3-vectors.
 inline Vec3Lanes load_lanes(const Vec3* first) {
   Vec3Lanes r;

@@ -12,11 +12,6 @@
 namespace rollsim::flow {
 namespace {
 
-// a . b in the order of Eigen's Vec3::dot, ((a0 b0 + a1 b1) + a2 b2).
-Lanes dot(const Vec3Lanes& a, const Vec3Lanes& b) {
-  return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
-}
-
 // The spectral radius of a cell in one direction: the larger of its two faces',
 // |u . S - x_t . S| + c |S|, so that a cell beside a collapsed face (the apex line) is not
 // credited with half its open face. The cell's sound speed c is passed in, computed once.

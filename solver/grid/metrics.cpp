@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "grid/metrics.hpp"
 
+#include <algorithm>
+#include <array>
+
+#include "core/lanes.hpp"
 #include "core/parallel.hpp"
 
 namespace rollsim::grid {
@@ -37,23 +41,43 @@ double flux_of_position(const Quad& f, const Vec3& origin) {
   return (face_centre(f.a, f.b, f.c, f.d) - origin).dot(vector_of(f));
 }
 
+// The same face at four consecutive positions along i.
+struct QuadLanes {
+  Vec3Lanes a, b, c, d;
+};
+
+// The faces face(x, n) of the lanes' indices n.
+template <class FaceAt>
+QuadLanes quad_lanes(const FaceAt& face, const Array3<Vec3>& x, const std::array<int, kLanes>& n) {
+  const Quad q[kLanes] = {face(x, n[0]), face(x, n[1]), face(x, n[2]), face(x, n[3])};
+  const auto corner = [&](Vec3 Quad::*p) {
+    Vec3Lanes r;
+    for (int d = 0; d < 3; ++d)
+      r.c[d] = Lanes{(q[0].*p)[d], (q[1].*p)[d], (q[2].*p)[d], (q[3].*p)[d]};
+    return r;
+  };
+  return {corner(&Quad::a), corner(&Quad::b), corner(&Quad::c), corner(&Quad::d)};
+}
+
 // The hexahedron between a face's old and new positions, by Davies and Salmond's three triple
 // products: the exact volume of the trilinear hexahedron, which is also what the divergence
 // theorem over its bilinear faces gives (the cell volumes' formula), at half the cross products.
-// Corners numbered in binary: bit 0 along a-b, bit 1 along a-d, bit 2 from old to new.
-double swept_volume(const Quad& from, const Quad& to) {
-  const Vec3& x0 = from.a;
-  const Vec3& x1 = from.b;
-  const Vec3& x2 = from.d;
-  const Vec3& x3 = from.c;
-  const Vec3& x4 = to.a;
-  const Vec3& x5 = to.b;
-  const Vec3& x6 = to.d;
-  const Vec3& x7 = to.c;
-  const Vec3 d72 = x7 - x2;
-  const Vec3 d74 = x7 - x4;
-  return ((x7 - x1 + x6 - x0).dot(d72.cross(x3 - x0)) + (x6 - x0).dot((d72 + x5 - x0).cross(d74)) +
-          (x7 - x1).dot((x5 - x0).cross(d74 + x3 - x0))) /
+// Corners numbered in binary: bit 0 along a-b, bit 1 along a-d, bit 2 from old to new. Four faces
+// at a time, each with the bits of the same expression on Vec3 (Eigen's orders of dot and cross).
+Lanes swept_volume(const QuadLanes& from, const QuadLanes& to) {
+  const Vec3Lanes& x0 = from.a;
+  const Vec3Lanes& x1 = from.b;
+  const Vec3Lanes& x2 = from.d;
+  const Vec3Lanes& x3 = from.c;
+  const Vec3Lanes& x4 = to.a;
+  const Vec3Lanes& x5 = to.b;
+  const Vec3Lanes& x6 = to.d;
+  const Vec3Lanes& x7 = to.c;
+  const Vec3Lanes d72 = x7 - x2;
+  const Vec3Lanes d74 = x7 - x4;
+  return (dot(((x7 - x1) + x6) - x0, cross(d72, x3 - x0)) +
+          dot(x6 - x0, cross((d72 + x5) - x0, d74)) +
+          dot(x7 - x1, cross(x5 - x0, (d74 + x3) - x0))) /
          12.0;
 }
 
@@ -66,19 +90,36 @@ FaceScalars swept_volumes(const Array3<Vec3>& from, const Array3<Vec3>& to) {
   FaceScalars v{Array3<double>(ni, nj - 1, nk - 1, 0.0),
                 Array3<double>(ni - 1, nj, nk - 1, 0.0),
                 Array3<double>(ni - 1, nj - 1, nk, 0.0)};
+  // The `count` faces of a row, four at a time (the last group repeats its last face in the
+  // lanes past the end, which are not stored).
+  const auto row = [&](int count, const auto& face, const auto& out) {
+    for (int i = 0; i < count; i += kLanes) {
+      std::array<int, kLanes> n;
+      for (int l = 0; l < kLanes; ++l) n[l] = std::min(i + l, count - 1);
+      const Lanes swept = swept_volume(quad_lanes(face, from, n), quad_lanes(face, to, n));
+      for (int l = 0; l < kLanes && i + l < count; ++l) out(i + l) = swept[l];
+    }
+  };
 #pragma omp parallel for if (worth_threads(from.size()))
   for (int k = 0; k < nk; ++k) {
     for (int j = 0; j < nj; ++j) {
-      for (int i = 0; i < ni; ++i) {
-        if (j < nj - 1 && k < nk - 1) {
-          v.i(i, j, k) = swept_volume(i_face(from, i, j, k), i_face(to, i, j, k));
-        }
-        if (i < ni - 1 && k < nk - 1) {
-          v.j(i, j, k) = swept_volume(j_face(from, i, j, k), j_face(to, i, j, k));
-        }
-        if (i < ni - 1 && j < nj - 1) {
-          v.k(i, j, k) = swept_volume(k_face(from, i, j, k), k_face(to, i, j, k));
-        }
+      if (j < nj - 1 && k < nk - 1) {
+        row(
+            ni,
+            [&](const Array3<Vec3>& x, int i) { return i_face(x, i, j, k); },
+            [&](int i) -> double& { return v.i(i, j, k); });
+      }
+      if (k < nk - 1) {
+        row(
+            ni - 1,
+            [&](const Array3<Vec3>& x, int i) { return j_face(x, i, j, k); },
+            [&](int i) -> double& { return v.j(i, j, k); });
+      }
+      if (j < nj - 1) {
+        row(
+            ni - 1,
+            [&](const Array3<Vec3>& x, int i) { return k_face(x, i, j, k); },
+            [&](int i) -> double& { return v.k(i, j, k); });
       }
     }
   }

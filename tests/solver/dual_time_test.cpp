@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 #include "flow/free_stream.hpp"
@@ -29,15 +32,20 @@ double cell_sum(const grid::FaceScalars& f, int i, int j, int k) {
          f.k(i, j, k);
 }
 
-TEST(SweptVolumes, AddUpToTheVolumeChangeOfEveryCell) {
-  const grid::CoGrid g = grid::generate_c_o_grid(grid::grid_preset("tiny"));
+// The grid's nodes after a roll and random displacements of the size of the near-wall cells.
+Array3<Vec3> rolled_and_jittered(const grid::CoGrid& g) {
   Array3<Vec3> to = g.nodes;
   std::mt19937 random(7);
   std::uniform_real_distribution<double> jitter(-0.2, 0.2);
   for (Vec3& x : to) {
-    // A roll, and node displacements of the size of the near-wall cells.
     x = grid::roll_about_x(x, 0.3) + 0.01 * Vec3(jitter(random), jitter(random), jitter(random));
   }
+  return to;
+}
+
+TEST(SweptVolumes, AddUpToTheVolumeChangeOfEveryCell) {
+  const grid::CoGrid g = grid::generate_c_o_grid(grid::grid_preset("tiny"));
+  const Array3<Vec3> to = rolled_and_jittered(g);
   const grid::Metrics before = grid::compute_metrics(g.nodes);
   const grid::Metrics after = grid::compute_metrics(to);
   const grid::FaceScalars swept = grid::swept_volumes(g.nodes, to);
@@ -57,6 +65,54 @@ TEST(SweptVolumes, AddUpToTheVolumeChangeOfEveryCell) {
   ASSERT_GT(largest, 1e-3);
   // Round-off of the volume formula, which scales with the largest (far-field) cells.
   EXPECT_LT(worst, 1e-14 * largest_volume) << "largest volume " << largest_volume;
+}
+
+// The volume a face a-b-c-d sweeps to a'-b'-c'-d', written for one face with Eigen (Davies and
+// Salmond's triple products, as grid/metrics.cpp has them): the bits every lane must give.
+double one_face_swept_volume(const std::array<Vec3, 4>& from, const std::array<Vec3, 4>& to) {
+  const Vec3& x0 = from[0];
+  const Vec3& x1 = from[1];
+  const Vec3& x2 = from[3];
+  const Vec3& x3 = from[2];
+  const Vec3& x4 = to[0];
+  const Vec3& x5 = to[1];
+  const Vec3& x6 = to[3];
+  const Vec3& x7 = to[2];
+  const Vec3 d72 = x7 - x2;
+  const Vec3 d74 = x7 - x4;
+  return ((x7 - x1 + x6 - x0).dot(d72.cross(x3 - x0)) + (x6 - x0).dot((d72 + x5 - x0).cross(d74)) +
+          (x7 - x1).dot((x5 - x0).cross(d74 + x3 - x0))) /
+         12.0;
+}
+
+TEST(SweptVolumes, EveryFaceGetsTheOneFaceFormulasBits) {
+  const grid::CoGrid g = grid::generate_c_o_grid(grid::grid_preset("tiny"));
+  const Array3<Vec3> to = rolled_and_jittered(g);
+  const grid::FaceScalars swept = grid::swept_volumes(g.nodes, to);
+  using Corners = std::array<std::array<int, 3>, 4>;
+  // Each family's corners from node (i, j, k), in the orientation of its positive index.
+  const auto expect_family = [&](const Array3<double>& family,
+                                 const Corners& corners,
+                                 const char* name) {
+    const auto quad = [&](const Array3<Vec3>& x, int i, int j, int k) {
+      std::array<Vec3, 4> q;
+      for (int c = 0; c < 4; ++c) q[c] = x(i + corners[c][0], j + corners[c][1], k + corners[c][2]);
+      return q;
+    };
+    for (int k = 0; k < family.nk(); ++k) {
+      for (int j = 0; j < family.nj(); ++j) {
+        for (int i = 0; i < family.ni(); ++i) {
+          const double expected = one_face_swept_volume(quad(g.nodes, i, j, k), quad(to, i, j, k));
+          EXPECT_EQ(std::bit_cast<std::uint64_t>(family(i, j, k)),
+                    std::bit_cast<std::uint64_t>(expected))
+              << name << " face " << i << " " << j << " " << k;
+        }
+      }
+    }
+  };
+  expect_family(swept.i, Corners{{{0, 0, 0}, {0, 1, 0}, {0, 1, 1}, {0, 0, 1}}}, "i");
+  expect_family(swept.j, Corners{{{0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}}}, "j");
+  expect_family(swept.k, Corners{{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}}, "k");
 }
 
 TEST(SweptVolumes, ArePositiveAlongTheFaceVectorAndZeroForARigidSlide) {
