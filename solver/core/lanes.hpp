@@ -7,6 +7,8 @@
 
 #include <immintrin.h>
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -60,11 +62,12 @@ inline Vec3Lanes cross(const Vec3Lanes& a, const Vec3Lanes& b) {
   return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
 }
 
-// Four consecutive 3-vectors.
-inline Vec3Lanes load_lanes(const Vec3* first) {
-  Vec3Lanes r;
-  for (int d = 0; d < 3; ++d) r.c[d] = Lanes{first[0][d], first[1][d], first[2][d], first[3][d]};
-  return r;
+// The indices of the lanes of the group of `count` items that starts at `first`: first + l,
+// the last item repeated in the lanes past the end (whose results are not stored).
+inline std::array<int, kLanes> lane_indices(int first, int count) {
+  std::array<int, kLanes> n;
+  for (int l = 0; l < kLanes; ++l) n[l] = std::min(first + l, count - 1);
+  return n;
 }
 
 }  // namespace rollsim

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "flow/residual.hpp"
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -36,8 +35,7 @@ void update_time_step(FlowLevel& L, double cfl) {
   for (int k = 0; k < g.ck(); ++k) {
     for (int j = 0; j < g.cj(); ++j) {
       for (int i = 0; i < ni; i += kLanes) {
-        std::array<int, kLanes> cell;
-        for (int l = 0; l < kLanes; ++l) cell[l] = std::min(i + l, ni - 1);
+        const std::array<int, kLanes> cell = lane_indices(i, ni);
         const auto gather = [&](const auto& value) {
           return Lanes{value(cell[0]), value(cell[1]), value(cell[2]), value(cell[3])};
         };

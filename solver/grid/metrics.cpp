@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "grid/metrics.hpp"
 
-#include <algorithm>
 #include <array>
 
 #include "core/lanes.hpp"
@@ -94,8 +93,7 @@ FaceScalars swept_volumes(const Array3<Vec3>& from, const Array3<Vec3>& to) {
   // lanes past the end, which are not stored).
   const auto row = [&](int count, const auto& face, const auto& out) {
     for (int i = 0; i < count; i += kLanes) {
-      std::array<int, kLanes> n;
-      for (int l = 0; l < kLanes; ++l) n[l] = std::min(i + l, count - 1);
+      const std::array<int, kLanes> n = lane_indices(i, count);
       const Lanes swept = swept_volume(quad_lanes(face, from, n), quad_lanes(face, to, n));
       for (int l = 0; l < kLanes && i + l < count; ++l) out(i + l) = swept[l];
     }

@@ -276,7 +276,11 @@ TEST(Jst, MartinelliRadiiOfFourCellsAreEachCellsOwn) {
       };
       cells[l] = Vec3(pick(5 + l), radius(rng), pick(7));
     }
-    const Vec3Lanes phi = martinelli_scaled_radii(load_lanes(cells.data()));
+    Vec3Lanes lambda;
+    for (int d = 0; d < 3; ++d) {
+      lambda.c[d] = Lanes{cells[0][d], cells[1][d], cells[2][d], cells[3][d]};
+    }
+    const Vec3Lanes phi = martinelli_scaled_radii(lambda);
     for (int l = 0; l < kLanes; ++l) {
       const Vec3 alone = martinelli_scaled_radii(cells[l]);
       for (int d = 0; d < 3; ++d) {
