@@ -4,7 +4,14 @@
 // the wing rolls (trapezoidal coupling, the grid moved in every inner cycle), the inner cycles a
 // step needs, and the shares of grid motion and of forces in the step; and the cost of writing
 // one checkpoint. Arguments: grid preset (0 coarse, 1 medium, 2 paper), threads, pseudo-time
-// smoother (0 RK5, 1 LU-SGS), inner start (0 from U^n, 1 extrapolated where that is better).
+// smoother (0 RK5, 1 LU-SGS), inner start (0 from U^n, 1 extrapolated where that is better),
+// Anderson depth of the inner cycles (0: none).
+//
+// The timed steps are those of tau 10 to 25 of the first ramp, where the wing rolls from about
+// 2 to 25 deg. The first steps after the steady start are not: the wing has hardly moved, so the
+// step's reference residual (that of U^n) is mostly what the start left unconverged, and 2 orders
+// below it ask for the start's slowest error to be damped (on `paper` 93 cycles in step 1 and
+// still 41 in step 5, against 5 to 22 once the wing rolls).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -23,11 +30,12 @@ namespace {
 
 const char* const kPresets[] = {"coarse", "medium", "paper"};
 
-CaseSpec ramp_case(int preset, int smoother, int start) {
+CaseSpec ramp_case(int preset, int smoother, int start, int anderson) {
   CaseSpec spec;
   spec.grid.preset = kPresets[preset];
   spec.numerics.smoother = smoother == 0 ? SmootherKind::kRk5 : SmootherKind::kLuSgs;
   spec.time.inner_start = start == 0 ? InnerStartKind::kPrevious : InnerStartKind::kExtrapolated;
+  spec.time.inner_anderson_depth = anderson;
   // A start converged as far as the flow at tau = 0 matters for the cost of a step.
   spec.steady.residual_drop = 3.0;
   spec.time.inner_residual_drop = 2.0;
@@ -39,23 +47,32 @@ CaseSpec ramp_case(int preset, int smoother, int start) {
   return spec;
 }
 
-// One run per preset, smoother and inner start, started on first use and a few steps into the
-// ramp.
-Simulation& simulation(int preset, int smoother = 0, int start = 0) {
-  static std::map<std::tuple<int, int, int>, std::unique_ptr<Simulation>> runs;
-  auto& run = runs[{preset, smoother, start}];
+constexpr double kTimedFromTau = 10.0;
+constexpr int kTimedSteps = 30;  // to tau = 25 at the case's dtau = 0.5
+
+// One run per preset, smoother, inner start, Anderson depth and thread count (so that each times
+// the same steps), started on first use and flown untimed to the first timed step.
+Simulation& simulation(
+    int preset, int smoother = 0, int start = 0, int anderson = 0, int threads = 1) {
+  static std::map<std::tuple<int, int, int, int, int>, std::unique_ptr<Simulation>> runs;
+  auto& run = runs[{preset, smoother, start, anderson, threads}];
   if (!run) {
-    run = std::make_unique<Simulation>(Simulation::start(ramp_case(preset, smoother, start)));
-    for (int n = 0; n < 4; ++n) run->physical_step();
+    run = std::make_unique<Simulation>(
+        Simulation::start(ramp_case(preset, smoother, start, anderson)));
+    while (run->tau() < kTimedFromTau) run->physical_step();
   }
   return *run;
 }
 
 void BM_PhysicalStep(benchmark::State& state) {
   const int preset = static_cast<int>(state.range(0));
-  omp_set_num_threads(static_cast<int>(state.range(1)));
-  Simulation& sim =
-      simulation(preset, static_cast<int>(state.range(2)), static_cast<int>(state.range(3)));
+  const int threads = static_cast<int>(state.range(1));
+  omp_set_num_threads(threads);
+  Simulation& sim = simulation(preset,
+                               static_cast<int>(state.range(2)),
+                               static_cast<int>(state.range(3)),
+                               static_cast<int>(state.range(4)),
+                               threads);
   const StepCosts before = sim.costs();
   for (auto _ : state) benchmark::DoNotOptimize(sim.physical_step());
   const StepCosts& after = sim.costs();
@@ -71,9 +88,9 @@ void BM_PhysicalStep(benchmark::State& state) {
   state.counters["forces_share"] = (after.forces_s - before.forces_s) / step_s;
 }
 BENCHMARK(BM_PhysicalStep)
-    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}, {0, 1}})
-    ->ArgNames({"preset", "threads", "smoother", "start"})
-    ->Iterations(4)
+    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}, {0, 1}, {0, 6, 10}})
+    ->ArgNames({"preset", "threads", "smoother", "start", "anderson"})
+    ->Iterations(kTimedSteps)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 

@@ -24,6 +24,7 @@ add_library(rollsim_numerics
   grid/metrics.cpp
   grid/quality.cpp
   grid/stretching.cpp
+  time/anderson.cpp
   time/dual_time.cpp
   time/lu_sgs.cpp
   time/multigrid.cpp

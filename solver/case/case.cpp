@@ -174,6 +174,7 @@ void validate_time(const TimeSettings& t) {
   check_at_least("time.inner_max_cycles", t.inner_max_cycles, 1);
   check("time.inner_residual_drop", t.inner_residual_drop, above(0.0));
   check("time.inner_cl_change", t.inner_cl_change, at_least(0.0));
+  check_in("time.inner_anderson_depth", t.inner_anderson_depth, 0, 20);
   if (t.inner_multigrid) validate_multigrid(*t.inner_multigrid, "time.inner_multigrid");
 }
 

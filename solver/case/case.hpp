@@ -123,6 +123,8 @@ struct TimeSettings {                // case key: time (dual time stepping)
   double inner_residual_drop = 2.0;  // orders of inner residual drop that end a step
   double inner_cl_change = 1e-5;     // ... or this change of C_l between cycles, whichever first
   InnerStartKind inner_start = InnerStartKind::kPrevious;
+  // Anderson acceleration of the inner cycles over the last this many of a step's cycles (0: none).
+  int inner_anderson_depth = 0;
   // The multigrid of the inner cycles; absent: numerics.multigrid, which the steady start keeps.
   // The physical-time term damps the smooth errors the coarse levels are for, so a shallower
   // multigrid may converge a step at less cost (on `medium`, not on `paper`: README).

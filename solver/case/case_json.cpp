@@ -99,6 +99,7 @@ void fields(ConstOr<TimeSettings> auto& s, auto&& field) {
   field("inner_residual_drop", s.inner_residual_drop);
   field("inner_cl_change", s.inner_cl_change);
   field("inner_start", s.inner_start);
+  field("inner_anderson_depth", s.inner_anderson_depth);
   field("inner_multigrid", s.inner_multigrid);
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "bc/boundaries.hpp"
 #include "core/parallel.hpp"
 #include "flow/diverged.hpp"
 #include "flow/free_stream.hpp"
@@ -40,6 +41,23 @@ bool free_to_roll(CouplingKind c) {
 dynamics::RollState initial_roll(const MotionSettings& motion) {
   return free_to_roll(motion.coupling) ? dynamics::initial_state(motion)
                                        : dynamics::prescribed_state(motion, 0.0);
+}
+
+// The finest level's cell states, one cell's conserved variables after the other.
+void copy_interior(const FlowLevel& L, Eigen::VectorXd& v) {
+  const int ni = L.block.ci();
+  const int nj = L.block.cj();
+  const int nk = L.block.ck();
+  v.resize(5 * static_cast<Eigen::Index>(ni) * nj * nk);
+#pragma omp parallel for
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < nj; ++j) {
+      for (int i = 0; i < ni; ++i) {
+        const Eigen::Index c = (static_cast<Eigen::Index>(k) * nj + j) * ni + i;
+        v.segment<5>(5 * c) = L.U(i, j, k).q;
+      }
+    }
+  }
 }
 
 Cons rolled(const Cons& u, double phi) {
@@ -111,6 +129,7 @@ Simulation::Simulation(const CaseSpec& spec, grid::CoGrid body, SimulationState 
                       free_stream_state(spec_.flow.mach, spec_.flow.alpha_deg, 0.0, gas));
   set_interior_state(fine, state_.U, "simulation state");
   multigrid_ = time::make_multigrid(std::move(fine), inner_numerics(spec_));
+  if (spec_.time.inner_anderson_depth > 0) anderson_.emplace(spec_.time.inner_anderson_depth);
   // The levels at rest that move_grid rolls, and their volumes, which a roll keeps.
   at_rest_ = multigrid_->level_blocks(grid::make_block(body_.topology, body_nodes()));
   at_rest_delta_ = state_.pose.delta_deg;
@@ -182,7 +201,9 @@ Simulation::InnerOutcome Simulation::converge_step(int step,
   double cl_before = std::numeric_limits<double>::quiet_NaN();
   const bool strong = integrator_ && integrator_->strongly_coupled();
   const double dtau = t.dtau;
+  if (anderson_) anderson_->reset();
   while (true) {
+    if (anderson_) copy_interior(multigrid_->finest(), inner_before_);
     out.residual = multigrid_->cycle();
     ++out.cycles;
     if (!std::isfinite(out.residual)) {
@@ -201,6 +222,7 @@ Simulation::InnerOutcome Simulation::converge_step(int step,
       return out;
     }
     cl_before = cl;
+    if (anderson_) accelerate();
     if (strong) {
       pose.phi = roll.phi;
       move_grid(pose, bdf);
@@ -228,6 +250,26 @@ std::optional<double> Simulation::choose_start() {
     set_interior_state(fine, state_.U, "simulation state");
   }
   return from_previous;
+}
+
+void Simulation::accelerate() {
+  FlowLevel& L = multigrid_->finest();
+  copy_interior(L, inner_image_);
+  anderson_->mix(inner_before_, inner_image_);
+  const int ni = L.block.ci();
+  const int nj = L.block.cj();
+  const int nk = L.block.ck();
+#pragma omp parallel for
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < nj; ++j) {
+      for (int i = 0; i < ni; ++i) {
+        const Eigen::Index c = (static_cast<Eigen::Index>(k) * nj + j) * ni + i;
+        const Cons mixed(Vec5(inner_image_.segment<5>(5 * c)));
+        if (admissible(mixed, L.gas)) L.U(i, j, k) = mixed;
+      }
+    }
+  }
+  bc::update_primitives_and_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);
 }
 
 void Simulation::move_grid(const GridPose& pose, const time::BackwardDifference& bdf) {

@@ -18,6 +18,7 @@
 #include "flow/steady.hpp"
 #include "grid/c_o_grid.hpp"
 #include "grid/grid_motion.hpp"
+#include "time/anderson.hpp"
 #include "time/dual_time.hpp"
 #include "time/multigrid.hpp"
 
@@ -86,6 +87,9 @@ class Simulation {
   // the step's equations below U^n's; returns U^n's residual, which the inner drop is then
   // measured from, so that the step ends at the residual it would end at without it.
   std::optional<double> choose_start();
+  // With time.inner_anderson_depth, the finest level after a cycle from inner_before_ moves on
+  // to the Anderson combination of the step's cycles, cell by cell where that is physical.
+  void accelerate();
   // Puts the finest level's grid at `pose` for the step from level n: nodes, metrics and the
   // face speeds of the GCL from the swept volumes; the coarse levels follow.
   void move_grid(const GridPose& pose, const time::BackwardDifference& bdf);
@@ -99,6 +103,9 @@ class Simulation {
   dynamics::Schedule schedule_;
   std::optional<dynamics::RollIntegrator> integrator_;  // none for prescribed and fixed motion
   std::unique_ptr<time::Multigrid> multigrid_;
+  std::optional<time::AndersonMixing> anderson_;  // of the inner cycles (none: depth 0)
+  Eigen::VectorXd inner_before_;                  // the finest level's state before a cycle
+  Eigen::VectorXd inner_image_;                   // ... and after it
   int steps_total_ = 0;
   StepCosts costs_;
 

@@ -116,6 +116,7 @@ CaseSpec everything_changed() {
             3.0,
             2e-7,
             InnerStartKind::kExtrapolated,
+            4,
             MultigridSettings{2, CycleKind::kV, 3, 0, 0.25}};
   c.motion = {CouplingKind::kPrescribed, 1.0, 0.01, 0.4, 1.2, 0.5, 1.1, 5.0, 0.25};
   c.schedule.preset = "custom";
@@ -205,6 +206,10 @@ TEST(Case, OutOfRangeValuesNameTheirPath) {
   EXPECT_EQ(error("/numerics/multigrid/levels", 7),
             "numerics.multigrid.levels: 7 is not in [1, 6]");
   EXPECT_EQ(error("/time/inner_cl_change", -1e-12), "time.inner_cl_change: -1e-12 is below 0");
+  EXPECT_EQ(error("/time/inner_anderson_depth", 21),
+            "time.inner_anderson_depth: 21 is not in [0, 20]");
+  EXPECT_EQ(error("/time/inner_anderson_depth", -1),
+            "time.inner_anderson_depth: -1 is not in [0, 20]");
   EXPECT_TRUE(starts_with(error("/flow/gamma", 2.0), "flow.gamma: "));
   EXPECT_TRUE(
       starts_with(error("/numerics/upwind/entropy_fix", 2.0), "numerics.upwind.entropy_fix: "));

@@ -88,6 +88,22 @@ TEST(Restart, ContinuesBitForBitFromExtrapolatedStarts) {
   EXPECT_GT(sim.costs().extrapolated_starts, 0);  // so the restart crossed extrapolated starts
 }
 
+// Anderson's differences belong to one step, so a checkpoint between steps needs none of them.
+TEST(Restart, ContinuesBitForBitWithAndersonAcceleration) {
+  CaseSpec spec = tiny_case(CouplingKind::kTrapezoidal);
+  spec.time.inner_anderson_depth = 3;
+  expect_bit_for_bit_restart(spec);
+  // The acceleration did act in the steps the restart crossed.
+  const auto six_steps = [](const CaseSpec& c) {
+    Simulation sim = Simulation::start(c);
+    for (int n = 0; n < 6; ++n) sim.physical_step();
+    return sim.state().history;
+  };
+  CaseSpec plain = spec;
+  plain.time.inner_anderson_depth = 0;
+  EXPECT_NE(six_steps(spec), six_steps(plain));
+}
+
 INSTANTIATE_TEST_SUITE_P(Couplings,
                          Restart,
                          ::testing::Values(CouplingKind::kTransferMatrix,
@@ -156,10 +172,32 @@ TEST(Simulation, ForcedRollOscillationIsSecondOrderInTime) {
   EXPECT_GT(std::abs(c1 - c4), 1e-6);  // the motion does change C_l
 }
 
+// b's history against a's, the same case solved differently: every step of b reached its 2-order
+// drop, and C_l stays within 2 % of the range it covers (at least min_range) in a, the inner
+// convergence error. Returns the largest C_l difference over that range.
+double expect_same_history_within_inner_error(const std::vector<StepRecord>& a,
+                                              const std::vector<StepRecord>& b,
+                                              double min_range) {
+  EXPECT_EQ(a.size(), b.size());
+  if (a.size() != b.size()) return 1.0;
+  double cl_range = 0.0;
+  double cl_difference = 0.0;
+  for (std::size_t n = 1; n < a.size(); ++n) {
+    SCOPED_TRACE("step " + std::to_string(n));
+    EXPECT_GE(b[n].inner_drop_orders, 2.0);
+    cl_range = std::max(cl_range, std::abs(a[n].Cl - a[0].Cl));
+    cl_difference = std::max(cl_difference, std::abs(a[n].Cl - b[n].Cl));
+  }
+  EXPECT_GT(cl_range, min_range);
+  EXPECT_LT(cl_difference, 0.02 * cl_range);
+  return cl_difference / cl_range;
+}
+
 // A forced roll oscillation over about half a period, each step converged to a 2-order drop.
-Simulation forced_oscillation(InnerStartKind inner_start) {
+Simulation forced_oscillation(InnerStartKind inner_start, int anderson_depth = 0) {
   CaseSpec spec = forced_oscillation_case(0.5, 0.2, 6.0, 2.0);
   spec.time.inner_start = inner_start;
+  spec.time.inner_anderson_depth = anderson_depth;
   Simulation sim = Simulation::start(spec);
   while (!sim.finished()) sim.physical_step();
   return sim;
@@ -171,28 +209,29 @@ Simulation forced_oscillation(InnerStartKind inner_start) {
 TEST(Simulation, ExtrapolatedStartsReachTheSameResidualInFewerCycles) {
   const Simulation previous = forced_oscillation(InnerStartKind::kPrevious);
   const Simulation extrapolated = forced_oscillation(InnerStartKind::kExtrapolated);
-  const std::vector<StepRecord>& a = previous.state().history;
-  const std::vector<StepRecord>& b = extrapolated.state().history;
-  ASSERT_EQ(a.size(), b.size());
-  double cl_range = 0.0;
-  for (std::size_t n = 1; n < a.size(); ++n) {
-    SCOPED_TRACE("step " + std::to_string(n));
-    EXPECT_GE(b[n].inner_drop_orders, 2.0);
-    cl_range = std::max(cl_range, std::abs(a[n].Cl - a[0].Cl));
-  }
-  double cl_difference = 0.0;
-  for (std::size_t n = 0; n < a.size(); ++n) {
-    cl_difference = std::max(cl_difference, std::abs(a[n].Cl - b[n].Cl));
-  }
-  ASSERT_GT(cl_range, 1e-4);
-  EXPECT_LT(cl_difference, 0.02 * cl_range);
+  const double cl_difference = expect_same_history_within_inner_error(
+      previous.state().history, extrapolated.state().history, 1e-4);
   EXPECT_GT(extrapolated.costs().extrapolated_starts, 0);
   EXPECT_EQ(previous.costs().extrapolated_starts, 0);
   EXPECT_LT(extrapolated.costs().inner_cycles, 0.8 * previous.costs().inner_cycles);
-  RecordProperty("cl_difference_over_range", std::to_string(cl_difference / cl_range));
+  RecordProperty("cl_difference_over_range", std::to_string(cl_difference));
   RecordProperty("inner_cycles",
                  std::to_string(previous.costs().inner_cycles) + " from U^n, " +
                      std::to_string(extrapolated.costs().inner_cycles) + " extrapolated");
+}
+
+// Anderson acceleration of the inner cycles: each step still reaches its drop, in fewer cycles,
+// and the history is the same to within the inner convergence error.
+TEST(Simulation, AndersonAccelerationReachesTheSameDropInFewerCycles) {
+  const Simulation plain = forced_oscillation(InnerStartKind::kPrevious);
+  const Simulation accelerated = forced_oscillation(InnerStartKind::kPrevious, 4);
+  const double cl_difference = expect_same_history_within_inner_error(
+      plain.state().history, accelerated.state().history, 1e-4);
+  EXPECT_LT(accelerated.costs().inner_cycles, 0.85 * plain.costs().inner_cycles);
+  RecordProperty("cl_difference_over_range", std::to_string(cl_difference));
+  RecordProperty("inner_cycles",
+                 std::to_string(plain.costs().inner_cycles) + " plain, " +
+                     std::to_string(accelerated.costs().inner_cycles) + " with depth 4");
 }
 
 // time.inner_multigrid is dual time's alone: the steady start keeps numerics.multigrid, the same
@@ -216,19 +255,8 @@ TEST(Simulation, InnerMultigridDrivesTheInnerCyclesAndLeavesTheSteadyStart) {
   const std::vector<StepRecord>& a = steady_levels.state().history;
   EXPECT_EQ(explicit_levels.state().history, a);
   EXPECT_TRUE(bitwise_equal(explicit_levels.state().U, steady_levels.state().U));
-  const std::vector<StepRecord>& b = single.state().history;
-  ASSERT_EQ(b.size(), a.size());
-  EXPECT_EQ(b.front(), a.front());  // the same steady start
-  double cl_range = 0.0;
-  double cl_difference = 0.0;
-  for (std::size_t n = 1; n < b.size(); ++n) {
-    SCOPED_TRACE("step " + std::to_string(n));
-    EXPECT_GE(b[n].inner_drop_orders, 2.0);
-    cl_range = std::max(cl_range, std::abs(a[n].Cl - a[0].Cl));
-    cl_difference = std::max(cl_difference, std::abs(a[n].Cl - b[n].Cl));
-  }
-  ASSERT_GT(cl_range, 1e-5);
-  EXPECT_LT(cl_difference, 0.02 * cl_range);
+  EXPECT_EQ(single.state().history.front(), a.front());  // the same steady start
+  expect_same_history_within_inner_error(a, single.state().history, 1e-5);
   EXPECT_GT(single.costs().inner_cycles, steady_levels.costs().inner_cycles);
   RecordProperty("inner_cycles",
                  std::to_string(steady_levels.costs().inner_cycles) + " with 3 levels, " +
