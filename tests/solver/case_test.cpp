@@ -666,8 +666,8 @@ CaseSpec bundled_case(const std::string& name) {
 }
 
 // The LU-SGS variant of the paper case is the paper case with the implicit smoother, inner
-// criteria of residual drop (its C_l settles long before its flow does) and extrapolated inner
-// starts, nothing else.
+// criteria of residual drop (its C_l settles long before its flow does), extrapolated and
+// Anderson-accelerated inner cycles, nothing else.
 TEST(StudyCases, TheLuSgsPaperCaseDiffersOnlyInTheSmootherAndTheInnerIterations) {
   CaseSpec lu_sgs = bundled_case("paper-lu-sgs");
   const CaseSpec paper = bundled_case("paper");
@@ -675,12 +675,14 @@ TEST(StudyCases, TheLuSgsPaperCaseDiffersOnlyInTheSmootherAndTheInnerIterations)
   EXPECT_EQ(lu_sgs.time.inner_residual_drop, 1.4);
   EXPECT_LT(lu_sgs.time.inner_cl_change, paper.time.inner_cl_change);
   EXPECT_EQ(lu_sgs.time.inner_start, InnerStartKind::kExtrapolated);
+  EXPECT_EQ(lu_sgs.time.inner_anderson_depth, 10);
   lu_sgs.name = paper.name;
   lu_sgs.numerics.smoother = paper.numerics.smoother;
   lu_sgs.time.inner_max_cycles = paper.time.inner_max_cycles;
   lu_sgs.time.inner_residual_drop = paper.time.inner_residual_drop;
   lu_sgs.time.inner_cl_change = paper.time.inner_cl_change;
   lu_sgs.time.inner_start = paper.time.inner_start;
+  lu_sgs.time.inner_anderson_depth = paper.time.inner_anderson_depth;
   EXPECT_EQ(to_json(lu_sgs), to_json(paper));
 }
 
