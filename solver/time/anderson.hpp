@@ -9,9 +9,9 @@
 //
 // The vectors are the whole fine-grid state, so the cost is memory traffic: each mix makes one
 // pass over the differences for the new row of their Gram matrix and one for the combination
-// (2 depth + 8 vector passes in all); the projections of the newest residual are updated from
-// the Gram row instead of recomputed. Sums run in fixed chunks, so the result is the same on any
-// number of threads.
+// (2 depth + 12 vectors read or written in all); the projections of the newest residual are
+// updated from the Gram row instead of recomputed. Sums run in fixed chunks, so the result is
+// the same on any number of threads.
 #pragma once
 
 #include <Eigen/Core>
