@@ -50,16 +50,20 @@ CaseSpec ramp_case(int preset, int smoother, int start, int anderson) {
 constexpr double kTimedFromTau = 10.0;
 constexpr int kTimedSteps = 30;  // to tau = 25 at the case's dtau = 0.5
 
-// One run per preset, smoother, inner start, Anderson depth and thread count (so that each times
-// the same steps), started on first use and flown untimed to the first timed step.
-Simulation& simulation(
-    int preset, int smoother = 0, int start = 0, int anderson = 0, int threads = 1) {
-  static std::map<std::tuple<int, int, int, int, int>, std::unique_ptr<Simulation>> runs;
-  auto& run = runs[{preset, smoother, start, anderson, threads}];
+// One run per preset, smoother, inner start, Anderson depth, thread count (so that each times
+// the same steps) and first timed tau, started on first use and flown untimed to that tau.
+Simulation& simulation(int preset,
+                       int smoother,
+                       int start,
+                       int anderson,
+                       int threads,
+                       double from_tau = kTimedFromTau) {
+  static std::map<std::tuple<int, int, int, int, int, double>, std::unique_ptr<Simulation>> runs;
+  auto& run = runs[{preset, smoother, start, anderson, threads, from_tau}];
   if (!run) {
     run = std::make_unique<Simulation>(
         Simulation::start(ramp_case(preset, smoother, start, anderson)));
-    while (run->tau() < kTimedFromTau) run->physical_step();
+    while (run->tau() < from_tau) run->physical_step();
   }
   return *run;
 }
@@ -96,7 +100,9 @@ BENCHMARK(BM_PhysicalStep)
 
 void BM_CheckpointWrite(benchmark::State& state) {
   const int preset = static_cast<int>(state.range(0));
-  Simulation& sim = simulation(preset);
+  // One step is enough for a checkpoint to hold both time levels; the write does not depend on
+  // how far the wing has rolled.
+  Simulation& sim = simulation(preset, 0, 0, 0, 1, 0.5);
   const std::string dir = std::filesystem::temp_directory_path() / "rollsim_checkpoint_bench";
   io::CheckpointStore store(dir);
   const io::CheckpointMeta meta{"{}", "bench", "bench"};

@@ -113,11 +113,10 @@ void AndersonMixing::mix(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
   // The normal equations, solved by a rank-revealing factorisation: two nearly parallel
   // differences (a converged mode) must not blow the coefficients up.
   gamma_ = gram_.topLeftCorner(m, m).completeOrthogonalDecomposition().solve(projection_.head(m));
-  const Eigen::VectorXd gamma = gamma_;
   for_each_chunk(n, [&](Eigen::Index, Eigen::Index begin, Eigen::Index end) {
     for (int a = 0; a < m; ++a) {
       const double* dG = dG_[static_cast<std::size_t>(a)].data();
-      const double w = gamma[a];
+      const double w = gamma_[a];
       for (Eigen::Index i = begin; i < end; ++i) g[i] -= w * dG[i];
     }
   });
