@@ -334,7 +334,7 @@ void add_database_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", options->out, "directory: database.h5, points.csv, table.json")
       ->required();
-  cmd->add_option("--grid", options->preset, "grid.preset: tiny | coarse | medium | paper");
+  cmd->add_option("--grid", options->preset, "grid.preset: tiny | coarse | medium | paper | fine");
   cmd->add_option("--phi-step", options->phi_step_deg, "database.phi_step_deg [deg]");
   cmd->add_option("--deltas", options->deltas, "database.delta_deg, e.g. -5,0,5 [deg]");
   cmd->add_option("--set", options->overrides, "override a case value: path=value (repeatable)");

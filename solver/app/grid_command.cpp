@@ -151,7 +151,7 @@ void add_grid_command(CLI::App& app) {
   auto options = std::make_shared<GridOptions>();
   CLI::App* cmd =
       app.add_subcommand("grid", "Generate the C-O grid about the delta wing with sting");
-  cmd->add_option("--preset", options->preset, "paper | medium | coarse | tiny")
+  cmd->add_option("--preset", options->preset, "fine | paper | medium | coarse | tiny")
       ->check(CLI::IsMember(grid::grid_preset_names()))
       ->capture_default_str();
   cmd->add_option("--dims", options->dims, "points NI,NJ,NK (NJ = 4q + 1), overriding the preset")

@@ -15,7 +15,7 @@
 namespace rollsim {
 
 struct GridSettings {                      // case key: grid
-  std::string preset = "paper";            // paper | medium | coarse | tiny (grid/grid_spec.hpp)
+  std::string preset = "paper";            // fine | paper | medium | coarse | tiny (grid_spec)
   std::optional<std::array<int, 3>> dims;  // points (ni, nj, nk) overriding the preset's
   double farfield_upstream = 8.0;          // far field distance upstream of the apex [c_r]
   double wake_length = 8.0;                // outflow distance behind the trailing edge [c_r]

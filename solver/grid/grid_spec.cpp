@@ -13,9 +13,10 @@ struct Preset {
   double wall_spacing;
 };
 
-// Each preset halves (about) the cells of the one before it; the first wall spacing grows in
-// proportion so that the normal stretching stays the same.
+// Each preset halves (about) the cells of the one before it in every direction; the first wall
+// spacing grows in proportion so that the normal stretching stays the same.
 constexpr Preset kPresets[] = {
+    {"fine", 143, 257, 65, 97, 0.002},
     {"paper", 72, 129, 33, 49, 0.004},
     {"medium", 37, 65, 17, 25, 0.008},
     {"coarse", 19, 33, 9, 13, 0.016},

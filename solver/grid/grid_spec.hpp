@@ -27,7 +27,8 @@ struct GridSpec {
   bool operator==(const GridSpec&) const = default;
 };
 
-// The presets: paper (72 x 129 x 33, the study's grid), medium and coarse (each about half the
+// The presets: fine (143 x 257 x 65, twice the paper's cells in every direction, for grid
+// convergence), paper (72 x 129 x 33, the study's grid), medium and coarse (each about half the
 // points of the previous in every direction) and tiny (for fast solver unit tests).
 GridSpec grid_preset(std::string_view name);
 std::vector<std::string> grid_preset_names();

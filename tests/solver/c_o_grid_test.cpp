@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -178,6 +179,26 @@ TEST(CoGrid, PaperPresetIsTheStudysGrid) {
   EXPECT_EQ(g.topology.i_trailing_edge + 1, 49);  // points from apex to trailing edge
   EXPECT_EQ(g.topology.j_starboard_tip(), 96);
   EXPECT_EQ(g.topology.j_upper_symmetry(), 64);
+}
+
+TEST(CoGrid, FinePresetHasTwiceThePaperCellsEachWayAndOnlyPositiveVolumes) {
+  const GridSpec paper = grid_preset("paper");
+  const GridSpec fine = grid_preset("fine");
+  EXPECT_EQ(fine.ni, 143);
+  EXPECT_EQ(fine.nj, 257);
+  EXPECT_EQ(fine.nk, 65);
+  EXPECT_EQ(fine.ni_wing, 97);
+  EXPECT_EQ(fine.ni - 1, 2 * (paper.ni - 1));
+  EXPECT_EQ(fine.nj - 1, 2 * (paper.nj - 1));
+  EXPECT_EQ(fine.nk - 1, 2 * (paper.nk - 1));
+  EXPECT_EQ(fine.ni_wing - 1, 2 * (paper.ni_wing - 1));
+  EXPECT_EQ(fine.wall_spacing, 0.5 * paper.wall_spacing);
+  // Not one of EveryPreset: its 2.3 M cells take about a second to generate and measure once.
+  const CoGrid g = generate_c_o_grid(fine);
+  EXPECT_EQ(g.topology.i_trailing_edge + 1, 97);
+  const Array3<double> volume = compute_metrics(g.nodes).volume;
+  EXPECT_EQ(volume.size(), 2326528u);
+  EXPECT_EQ(std::count_if(volume.begin(), volume.end(), [](double v) { return !(v > 0.0); }), 0);
 }
 
 TEST(CoGrid, ClusteredAtTheWallTheLeadingEdgeAndTheTrailingEdge) {

@@ -217,8 +217,8 @@ TEST(Case, OutOfRangeValuesNameTheirPath) {
       starts_with(error("/numerics/upwind/muscl_kappa", 2.0), "numerics.upwind.muscl_kappa: "));
   EXPECT_TRUE(starts_with(error("/numerics/upwind/limiter_epsilon", -1.0),
                           "numerics.upwind.limiter_epsilon: "));
-  EXPECT_TRUE(
-      starts_with(error("/grid/preset", "huge"), "grid.preset: 'huge' is not one of paper"));
+  EXPECT_TRUE(starts_with(error("/grid/preset", "huge"),
+                          "grid.preset: 'huge' is not one of fine, paper, medium, coarse, tiny"));
   EXPECT_TRUE(starts_with(error("/grid/dims", {72, 128, 33}), "grid.dims[1]: 128 is not 4 q + 1"));
   EXPECT_TRUE(starts_with(error("/grid/dims", {3, 129, 33}), "grid.dims[0]: 3 is below 4"));
   EXPECT_TRUE(starts_with(error("/grid/farfield_upstream", 1.0), "grid.farfield_upstream: "));
