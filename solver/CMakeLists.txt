@@ -14,6 +14,7 @@ add_library(rollsim_numerics
   flow/residual.cpp
   flow/simulation.cpp
   flow/steady.cpp
+  flow/vortex_fields.cpp
   grid/block.cpp
   grid/coarsening.cpp
   grid/body.cpp

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(rollsim_solver_tests
   solver/aero_database_test.cpp
   solver/anderson_test.cpp
+  solver/breakdown_test.cpp
   solver/body_test.cpp
   solver/c_o_grid_test.cpp
   solver/checkpoint_test.cpp

@@ -59,6 +59,26 @@ nlohmann::json optional_x(const std::optional<double>& x) {
   return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
 }
 
+nlohmann::json breakdown_json(const flow::SideBreakdown& side) {
+  return {{"reversed_flow_x", optional_x(side.reversed_flow_x)},
+          {"deceleration_x", optional_x(side.deceleration_x)},
+          {"total_pressure_x", optional_x(side.total_pressure_x)},
+          {"helicity_x", optional_x(side.helicity_x)}};
+}
+
+// The core line of one side, station by station, for scripts/plot_core.py.
+void write_core_csv(const std::string& path, const flow::SideBreakdown& side) {
+  std::ofstream csv(path);
+  csv << "x,y,z,axial_velocity,total_pressure_loss,helicity,core_radius\n";
+  csv.precision(10);
+  for (const flow::CoreSample& c : side.core) {
+    csv << c.position.x() << "," << c.position.y() << "," << c.position.z() << ","
+        << c.axial_velocity << "," << c.total_pressure_loss << "," << c.helicity << "," << c.radius
+        << "\n";
+  }
+  if (!csv) throw std::runtime_error(path + ": cannot write");
+}
+
 void write_convergence_csv(const std::string& path, const flow::SteadyOutcome& out) {
   std::ofstream csv(path);
   csv << "cycle,residual,CL,Cl\n";
@@ -145,8 +165,9 @@ int run_steady(const SteadyOptions& o) {
       {"CL_starboard", f.starboard.CL},
       {"Cl_port", f.port.Cl},
       {"Cl_starboard", f.starboard.Cl},
-      {"breakdown_port_x", optional_x(b.port.x)},
-      {"breakdown_starboard_x", optional_x(b.starboard.x)},
+      {"breakdown_port_x", optional_x(b.port.reversed_flow_x)},
+      {"breakdown_starboard_x", optional_x(b.starboard.reversed_flow_x)},
+      {"breakdown", {{"port", breakdown_json(b.port)}, {"starboard", breakdown_json(b.starboard)}}},
       {"cycles", out.cycles},
       {"converged", out.converged},
       {"residual_drop_orders", out.residual_drop_orders},
@@ -168,6 +189,8 @@ int run_steady(const SteadyOptions& o) {
         flow::surface_pressure_coefficient(L.block, L.bc, L.W, L.gas, L.free_stream.p());
     io::write_vtk_surface(o.out + "/surface_cp.vtk", L.block.nodes, t, &cp);
     write_convergence_csv(o.out + "/convergence.csv", out);
+    write_core_csv(o.out + "/core_port.csv", b.port);
+    write_core_csv(o.out + "/core_starboard.csv", b.starboard);
     result["out"] = o.out;
   }
   result["wall_s"] = elapsed();
