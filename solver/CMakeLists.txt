@@ -49,10 +49,12 @@ add_library(rollsim_io
   io/aero_database_hdf5.cpp
   io/atomic_file.cpp
   io/checkpoint.cpp
+  io/flow_vts.cpp
   io/grid_hdf5.cpp
   io/hdf5_file.cpp
   io/history_file.cpp
   io/plot3d.cpp
+  io/pvd_collection.cpp
   io/sha256.cpp
   io/solution_hdf5.cpp
   io/vtk_writer.cpp

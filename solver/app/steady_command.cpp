@@ -19,6 +19,7 @@
 #include "case/case_json.hpp"
 #include "flow/convergence_pace.hpp"
 #include "flow/steady.hpp"
+#include "io/flow_vts.hpp"
 #include "io/grid_hdf5.hpp"
 #include "io/solution_hdf5.hpp"
 #include "io/vtk_writer.hpp"
@@ -188,6 +189,7 @@ int run_steady(const SteadyOptions& o) {
     const Array3<double> cp =
         flow::surface_pressure_coefficient(L.block, L.bc, L.W, L.gas, L.free_stream.p());
     io::write_vtk_surface(o.out + "/surface_cp.vtk", L.block.nodes, t, &cp);
+    io::write_flow_vts(o.out + "/solution.vts", L);
     write_convergence_csv(o.out + "/convergence.csv", out);
     write_core_csv(o.out + "/core_port.csv", b.port);
     write_core_csv(o.out + "/core_starboard.csv", b.starboard);

@@ -174,7 +174,7 @@ struct ScheduleSettings {        // case key: schedule
 struct OutputSettings {              // case key: output
   int checkpoint_every = 50;         // physical steps between checkpoints
   int progress_every = 1;            // physical steps (or cycles) between progress lines
-  std::vector<double> snapshot_tau;  // surface C_p snapshots at these tau
+  std::vector<double> snapshot_tau;  // surface C_p and volume snapshots at these tau
 
   bool operator==(const OutputSettings&) const = default;
 };

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -42,6 +43,48 @@ void put_header(std::vector<char>& out, const std::string& title, int ni, int nj
            "DIMENSIONS " + std::to_string(ni) + " " + std::to_string(nj) + " " +
                std::to_string(nk) + "\n");
   put_text(out, "POINTS " + std::to_string(static_cast<long>(ni) * nj * nk) + " double\n");
+}
+
+// The .vts arrays are copied as they lie in memory, and labelled so.
+static_assert(std::endian::native == std::endian::little, "the .vts writer assumes little-endian");
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "a Vec3 array must be packed doubles");
+
+// An array's values in the appended block, preceded there by their byte count.
+struct RawArray {
+  const char* bytes;
+  std::uint64_t size;
+};
+
+template <class T>
+RawArray raw_array(const Array3<T>& a) {
+  return {reinterpret_cast<const char*>(a.data()), a.size() * sizeof(T)};
+}
+
+std::string extent(const Array3<Vec3>& nodes) {
+  return "0 " + std::to_string(nodes.ni() - 1) + " 0 " + std::to_string(nodes.nj() - 1) + " 0 " +
+         std::to_string(nodes.nk() - 1);
+}
+
+std::string appended_data_array(const std::string& name, int components, std::uint64_t offset) {
+  return "        <DataArray type=\"Float64\" Name=\"" + name + "\" NumberOfComponents=\"" +
+         std::to_string(components) + "\" format=\"appended\" offset=\"" + std::to_string(offset) +
+         "\"/>\n";
+}
+
+// Names go into attributes unescaped, so only printable characters that need no escaping.
+void check_array_name(const std::string& path,
+                      const std::string& name,
+                      std::set<std::string>& seen) {
+  if (name.empty()) throw std::invalid_argument(path + ": a cell array has an empty name");
+  for (char c : name) {
+    if (c < ' ' || c > '~' || c == '"' || c == '&' || c == '<' || c == '>') {
+      throw std::invalid_argument(path + ": cell array '" + name +
+                                  "': name has a character that is not plain XML text");
+    }
+  }
+  if (!seen.insert(name).second) {
+    throw std::invalid_argument(path + ": cell array '" + name + "': name is repeated");
+  }
 }
 
 }  // namespace
@@ -88,6 +131,55 @@ void write_vtk_surface(const std::string& path,
   }
   put_text(out, "\n");
   write_bytes(path, out);
+}
+
+void write_vts(const std::string& path,
+               const Array3<Vec3>& nodes,
+               const std::vector<VtsCellArray>& cells) {
+  if (nodes.ni() < 2 || nodes.nj() < 2 || nodes.nk() < 2) {
+    throw std::invalid_argument(path + ": a structured grid needs 2 nodes or more each way");
+  }
+  std::vector<RawArray> blocks{raw_array(nodes)};
+  std::uint64_t offset = sizeof(std::uint64_t) + blocks.back().size;
+  std::string cell_data;
+  std::set<std::string> names;
+  for (const VtsCellArray& a : cells) {
+    check_array_name(path, a.name, names);
+    std::visit(
+        [&](const auto* values) {
+          if (values->ni() != nodes.ni() - 1 || values->nj() != nodes.nj() - 1 ||
+              values->nk() != nodes.nk() - 1) {
+            throw std::invalid_argument(
+                path + ": cell array '" + a.name + "': " + std::to_string(values->ni()) + " x " +
+                std::to_string(values->nj()) + " x " + std::to_string(values->nk()) +
+                " values, not one per cell of the grid");
+          }
+          blocks.push_back(raw_array(*values));
+          const int components = static_cast<int>(sizeof(*values->data()) / sizeof(double));
+          cell_data += appended_data_array(a.name, components, offset);
+          offset += sizeof(std::uint64_t) + blocks.back().size;
+        },
+        a.values);
+  }
+  const std::string whole = extent(nodes);
+  const std::string xml =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"StructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+      "header_type=\"UInt64\">\n"
+      "  <StructuredGrid WholeExtent=\"" +
+      whole + "\">\n    <Piece Extent=\"" + whole + "\">\n      <CellData>\n" + cell_data +
+      "      </CellData>\n      <Points>\n" + appended_data_array("Points", 3, 0) +
+      "      </Points>\n    </Piece>\n  </StructuredGrid>\n  <AppendedData encoding=\"raw\">\n   _";
+  write_atomically(path, [&](const std::string& tmp) {
+    std::ofstream os(tmp, std::ios::binary);
+    os.write(xml.data(), static_cast<std::streamsize>(xml.size()));
+    for (const RawArray& b : blocks) {
+      os.write(reinterpret_cast<const char*>(&b.size), sizeof b.size);
+      os.write(b.bytes, static_cast<std::streamsize>(b.size));
+    }
+    os << "\n  </AppendedData>\n</VTKFile>\n";
+    if (!os) throw std::runtime_error(path + ": cannot write VTK file");
+  });
 }
 
 }  // namespace rollsim::io

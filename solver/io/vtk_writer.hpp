@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
-// Legacy binary VTK structured-grid files (ParaView opens them directly).
+// Structured-grid files that ParaView opens directly: legacy binary VTK (.vtk) and VTK XML
+// (.vts).
 #pragma once
 
 #include <string>
+#include <variant>
+#include <vector>
 
 #include "core/array3.hpp"
 #include "core/vec3.hpp"
@@ -22,5 +25,20 @@ void write_vtk_surface(const std::string& path,
                        const Array3<Vec3>& nodes,
                        const grid::CoGridTopology& topology,
                        const Array3<double>* surface_cp = nullptr);
+
+// A named cell array of a .vts file: one scalar or one 3-vector per cell, i fastest. It points
+// to the array, which must outlive the write.
+struct VtsCellArray {
+  std::string name;
+  std::variant<const Array3<double>*, const Array3<Vec3>*> values;
+};
+
+// A VTK XML StructuredGrid file: the nodes as points and the arrays as cell data, all Float64 in
+// one raw appended block (header_type UInt64, little-endian). Throws std::invalid_argument if an
+// array is not (ni - 1) x (nj - 1) x (nk - 1) cells, or its name is empty, repeated or not plain
+// XML text.
+void write_vts(const std::string& path,
+               const Array3<Vec3>& nodes,
+               const std::vector<VtsCellArray>& cells);
 
 }  // namespace rollsim::io

@@ -10,6 +10,8 @@
 
 #include "flow/forces.hpp"
 #include "flow/simulation.hpp"
+#include "io/flow_vts.hpp"
+#include "io/pvd_collection.hpp"
 #include "io/solution_hdf5.hpp"
 #include "io/vtk_writer.hpp"
 #include "run/level2_run.hpp"
@@ -48,10 +50,13 @@ class Level3Run final : public SteppedRun {
     const flow::FlowLevel& L = sim_.finest();
     const Array3<double> cp =
         flow::surface_pressure_coefficient(L.block, L.bc, L.W, L.gas, L.free_stream.p());
-    char name[64];
-    std::snprintf(name, sizeof name, "surface_cp_tau_%08.3f.vtk", tau());
-    std::filesystem::create_directories(dir + "/snapshots");
-    io::write_vtk_surface(dir + "/snapshots/" + name, sim_.body_nodes(), sim_.topology(), &cp);
+    const std::string snapshots = dir + "/snapshots/";
+    std::filesystem::create_directories(snapshots);
+    io::write_vtk_surface(
+        snapshots + snapshot_name("surface_cp", "vtk"), sim_.body_nodes(), sim_.topology(), &cp);
+    const std::string volume = snapshot_name("solution", "vts");
+    io::write_flow_vts(snapshots + volume, L);
+    io::add_to_pvd(snapshots + "solution.pvd", {tau(), volume});
   }
 
   nlohmann::json cost_figures() const override {
@@ -67,6 +72,14 @@ class Level3Run final : public SteppedRun {
   }
 
  private:
+  // PREFIX_tau_<tau>.EXTENSION: one file per snapshot step, the same when a resumed run
+  // writes it again.
+  std::string snapshot_name(const char* prefix, const char* extension) const {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s_tau_%08.3f.%s", prefix, tau(), extension);
+    return name;
+  }
+
   flow::Simulation sim_;
 };
 

@@ -2,9 +2,9 @@
 // The loop every run goes through, whoever drives it (`rollsim run`, a service worker) and
 // whichever engine computes it (the coupled CFD, the level-2 model): the start from the initial
 // attitude or from a checkpoint, physical steps to the end or until a stop is requested,
-// checkpoints at the case's cadence, at the end and when stopped, and the surface C_p
-// snapshots. What the driver does with each row and each checkpoint (a CSV file, rows in the
-// study database) it does in the hooks.
+// checkpoints at the case's cadence, at the end and when stopped, and the surface C_p and
+// volume snapshots. What the driver does with each row and each checkpoint (a CSV file, rows in
+// the study database) it does in the hooks.
 #pragma once
 
 #include <functional>
@@ -31,8 +31,9 @@ class SteppedRun {
   virtual int steps_total() const = 0;
   // What computes it, in one line for logs ("coarse grid 33 x 33 x 17 cells", ...).
   virtual std::string describe() const = 0;
-  // The surface C_p at the current step as DIR/snapshots/surface_cp_tau_<tau>.vtk; an engine
-  // without a flow field writes nothing.
+  // The surface C_p at the current step as DIR/snapshots/surface_cp_tau_<tau>.vtk and the flow
+  // as DIR/snapshots/solution_tau_<tau>.vts, listed with its tau in the time series
+  // DIR/snapshots/solution.pvd; an engine without a flow field writes nothing.
   virtual void write_snapshot(const std::string& dir) const = 0;
   // The engine's cost figures for a run summary (per cell and step, shares), {} if none.
   virtual nlohmann::json cost_figures() const = 0;

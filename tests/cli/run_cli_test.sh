@@ -3,9 +3,11 @@
 # `rollsim run` end to end on the tiny grid: a straight run and its files, then runs stopped by
 # SIGTERM, killed by SIGKILL at arbitrary moments (checkpoint writes among them), resumed from a
 # damaged newest checkpoint and extended past their first tau_end, each of which must end with
-# the straight run's history byte for byte and its final state bit for bit; the refusals of
+# the straight run's history byte for byte, its final state bit for bit and its snapshots, the
+# volume time series listing each once (also when a resume writes one again); the refusals of
 # another case, of a directory that holds checkpoints and of a bad value; the restart equality
-# for the transfer-matrix and bdf2 couplings. Checked with python3's json module and h5py.
+# for the transfer-matrix and bdf2 couplings. Checked with python3's json and xml modules and
+# h5py.
 # Usage: run_cli_test.sh ROLLSIM_BINARY SCRATCH_DIRECTORY
 set -euo pipefail
 # shellcheck source-path=SCRIPTDIR source=cli_common.sh
@@ -21,7 +23,7 @@ cat >"$dir/case.json" <<'JSON'
  "schedule": {"preset": "custom", "segments": [
    {"type": "ramp", "tau_start": 0, "tau_end": 3, "delta_start_deg": 0, "delta_end_deg": 5},
    {"type": "hold", "tau_start": 3, "tau_end": 100, "delta_start_deg": 5}]},
- "output": {"checkpoint_every": 2, "snapshot_tau": [4]}}
+ "output": {"checkpoint_every": 2, "snapshot_tau": [4, 20]}}
 JSON
 steps=60
 header="tau,phi_deg,dphi_dtau,Cl,delta_deg,CL,CD,Cn,inner_cycles,inner_residual,breakdown_port_x,\
@@ -131,6 +133,37 @@ with h5py.File(sys.argv[1], "r") as a, h5py.File(sys.argv[2], "r") as b:
 PY
 }
 
+# snapshots_listed NAME DIR: the time series snapshots/solution.pvd lists the volume snapshots
+# at tau 4 and 20, once each, and a reader without VTK reads them.
+snapshots_listed() {
+  "$py" - "$2/snapshots" "$(dirname "$0")" <<'PY' || fail "$1: the snapshots in $2/snapshots"
+import os, sys
+sys.path.insert(0, sys.argv[2])
+from vtk_xml import read_pvd, read_vts
+entries = read_pvd(os.path.join(sys.argv[1], "solution.pvd"))
+assert entries == [(4.0, "solution_tau_0004.000.vts"), (20.0, "solution_tau_0020.000.vts")], entries
+for _, name in entries:
+    assert read_vts(os.path.join(sys.argv[1], name))["dims"] == (10, 17, 7)
+PY
+}
+
+# snapshot_files DIR: the files in DIR/snapshots, without the temporary files of writes that a
+# SIGKILL interrupted.
+snapshot_files() {
+  find "$1/snapshots" -maxdepth 1 -type f ! -name '*.tmp.*' -printf '%f\n' | sort
+}
+
+# same_snapshots NAME DIR REFERENCE_DIR: listed as above, and the same snapshot files as the
+# reference's, byte for byte.
+same_snapshots() {
+  snapshots_listed "$1" "$2"
+  [ "$(snapshot_files "$2")" = "$(snapshot_files "$3")" ] ||
+    fail "$1: snapshots $(snapshot_files "$2" | tr '\n' ' '), expected $(snapshot_files "$3" | tr '\n' ' ')"
+  for f in $(snapshot_files "$3"); do
+    cmp "$3/snapshots/$f" "$2/snapshots/$f" >&2 || fail "$1: $f differs"
+  done
+}
+
 # same_history NAME DIR REFERENCE_DIR: history.csv byte for byte.
 same_history() {
   cmp "$2/history.csv" "$3/history.csv" >&2 ||
@@ -153,6 +186,7 @@ grep -q "^step " "$dir/a.out" || fail "a: no progress lines"
 [ -s "$dir/a/history.h5" ] || fail "a: no history.h5"
 [ -s "$dir/a/snapshots/surface_cp_tau_0004.000.vtk" ] ||
   fail "a: no snapshot at tau 4: $(ls "$dir/a/snapshots" 2>&1)"
+snapshots_listed a "$dir/a"
 [ "$(checkpoint_count "$dir/a")" -eq 2 ] ||
   fail "a: expected two checkpoints, found: $(ls "$dir/a/checkpoints")"
 final=$(printf 'step-%08d.h5' "$steps")
@@ -216,6 +250,7 @@ summary_is b_resume 's["steps_at_inner_max_cycles"] == '"$at_limit"  # the steps
 grep -q "resuming at step $b_step" "$dir/b_resume.out" || fail "b: no 'resuming at step $b_step'"
 same_history b "$dir/b" "$dir/a"
 same_state b "$dir/b/checkpoints/$final" "$dir/a/checkpoints/$final"
+same_snapshots b "$dir/b" "$dir/a"  # tau 4 before the stop, 20 after
 [ "$(checkpoint_count "$dir/b")" -eq 2 ] || fail "b: expected two checkpoints: $(ls "$dir/b/checkpoints")"
 
 # 3. Run C: killed by SIGKILL at fixed moments after its start (in the steady start, in steps,
@@ -249,6 +284,7 @@ fi
 summary_is "c_$round" 's["finished"] is True and s["steps"] == '"$steps"
 same_history "c (round $round)" "$dir/c" "$dir/a"
 same_state c "$dir/c/checkpoints/$final" "$dir/a/checkpoints/$final"
+same_snapshots c "$dir/c" "$dir/a"
 [ "$(checkpoint_count "$dir/c")" -eq 2 ] ||
   fail "c: expected two checkpoints: $(ls "$dir/c/checkpoints")"
 [ -s "$dir/c/history.h5" ] || fail "c: no history.h5"
@@ -281,6 +317,7 @@ grep -q "warning.*$damaged" "$dir/d.err" ||
 summary_is d 's["finished"] is True and s["resumed_from_step"] is not None and 0 <= s["resumed_from_step"] < '"$b_step"
 same_history d "$dir/d" "$dir/a"
 same_state d "$dir/d/checkpoints/$final" "$dir/a/checkpoints/$final"
+same_snapshots d "$dir/d" "$dir/a"
 [ "$(checkpoint_count "$dir/d")" -eq 2 ] || fail "d: expected two checkpoints: $(ls "$dir/d/checkpoints")"
 
 # 5. Refusals, each before any work and without touching the directory.
@@ -339,5 +376,17 @@ expect_rc e_rest 0
 summary_is e_rest 's["finished"] is True and s["resumed_from_step"] == 30 and s["steps"] == '"$steps"
 same_history e "$dir/e" "$dir/a"
 same_state e "$dir/e/checkpoints/$final" "$dir/a/checkpoints/$final"
+same_snapshots e "$dir/e" "$dir/a"  # tau 4 in the run to 15, 20 in its continuation
+
+# 8. A resume from a checkpoint before a snapshot writes that snapshot again: the time series
+#    still lists it once.
+run f_part --dir "$dir/f" --set time.tau_end=5 --set output.checkpoint_every=7
+expect_rc f_part 0
+rm "$dir/f/checkpoints/step-00000010.h5"
+run f_rest --dir "$dir/f" --resume
+expect_rc f_rest 0
+summary_is f_rest 's["finished"] is True and s["resumed_from_step"] == 7 and s["steps"] == '"$steps"
+same_history f "$dir/f" "$dir/a"
+same_snapshots f "$dir/f" "$dir/a"
 
 echo "run cli: ok"

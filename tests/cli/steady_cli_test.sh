@@ -25,7 +25,7 @@ assert r["phi_deg"] == 10, r["phi_deg"]
 assert 0.0 < r["CL"] < 2.0 and math.isfinite(r["Cl"]), r
 assert r["Cl"] < 0.0, "a wing rolled starboard-up with its vortices intact rolls back: %g" % r["Cl"]
 ' || fail "result line is wrong: $(tail -n 1 "$dir/stdout")"
-for f in solution.h5 surface_cp.vtk convergence.csv; do
+for f in solution.h5 surface_cp.vtk solution.vts convergence.csv; do
   [ -s "$dir/out/$f" ] || fail "missing $dir/out/$f"
 done
 [ "$(wc -l <"$dir/out/convergence.csv")" -eq 41 ] || fail "convergence.csv lacks rows"
@@ -43,6 +43,43 @@ with h5py.File(sys.argv[1], "r") as f:
     assert np.all(u[..., 0] > 0) and np.all(np.isfinite(u))
     assert f["grid/x"].shape == (7, 17, 10)
 PY
+
+# 2b. The volume solution for ParaView, read without VTK: its points are the solution file's
+#     nodes and its cell fields those of the state there.
+/usr/bin/python3 - "$dir/out/solution.vts" "$dir/out/solution.h5" "$(dirname "$0")" <<'PY' ||
+import json, sys
+import h5py, numpy as np
+sys.path.insert(0, sys.argv[3])
+from vtk_xml import read_vts
+v = read_vts(sys.argv[1])
+with h5py.File(sys.argv[2], "r") as f:
+    flow = json.loads(f.attrs["case"])["flow"]
+    x = np.stack([f["grid/" + c][...] for c in "xyz"], axis=-1)
+    u = f["solution/U"][...]
+assert v["dims"] == (10, 17, 7), v["dims"]
+assert np.array_equal(v["points"], x), "points are not the grid's nodes"
+c = v["cells"]
+assert list(c) == ["density", "velocity", "pressure", "mach", "total_pressure_loss", "helicity",
+                   "vorticity"], list(c)
+g, m_inf = flow["gamma"], flow["mach"]
+rho = u[..., 0]
+vel = u[..., 1:4] / rho[..., None]
+p = (g - 1) * (u[..., 4] - 0.5 * rho * (vel**2).sum(-1))
+speed = np.sqrt((vel**2).sum(-1))
+mach = speed / np.sqrt(g * p / rho)
+p_inf = 1 / (g * m_inf**2)  # the free stream has rho = 1 and |V| = 1
+p0 = lambda p, m: p * (1 + 0.5 * (g - 1) * m**2) ** (g / (g - 1))
+close = lambda a, b: np.allclose(a, b, rtol=1e-13, atol=1e-13)
+assert np.array_equal(c["density"], rho)
+assert close(c["velocity"], vel) and close(c["pressure"], p) and close(c["mach"], mach)
+assert close(c["total_pressure_loss"], 1 - p0(p, mach) / p0(p_inf, m_inf))
+w = c["vorticity"]
+w_norm = np.sqrt((w**2).sum(-1))
+assert np.all(np.isfinite(w)) and w_norm.max() > 1.0, w_norm.max()  # the vortices
+h = (vel * w).sum(-1) / np.where(w_norm > 0, speed * w_norm, 1)
+assert close(c["helicity"], h) and np.abs(c["helicity"]).max() <= 1
+PY
+  fail "solution.vts content"
 
 # 3. Restarting from it continues the same solution: the first residual is far below a cold
 #    start's.

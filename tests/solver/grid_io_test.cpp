@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "grid/metrics.hpp"
 #include "io/grid_hdf5.hpp"
 #include "io/plot3d.hpp"
+#include "io/pvd_collection.hpp"
 #include "io/vtk_writer.hpp"
 #include "scratch_files.hpp"
 
@@ -314,6 +316,144 @@ TEST_F(Vtk, SurfaceFileHasTheBodyLevelAndTheWallFlag) {
   EXPECT_GT(cut, 0);
   EXPECT_EQ(bytes.size(), values + 4 * n + 1);
   EXPECT_EQ(bytes.back(), '\n');
+}
+
+template <class T>
+T native_at(const std::vector<char>& bytes, std::size_t offset) {
+  T value;
+  std::memcpy(&value, bytes.data() + offset, sizeof(T));
+  return value;
+}
+
+// A scalar and a vector cell field that differ in every cell and component.
+struct KnownCellFields {
+  explicit KnownCellFields(const Array3<Vec3>& nodes)
+      : scalar(nodes.ni() - 1, nodes.nj() - 1, nodes.nk() - 1, 0.0),
+        vector(nodes.ni() - 1, nodes.nj() - 1, nodes.nk() - 1, Vec3::Zero()) {
+    for (int k = 0; k < scalar.nk(); ++k) {
+      for (int j = 0; j < scalar.nj(); ++j) {
+        for (int i = 0; i < scalar.ni(); ++i) {
+          scalar(i, j, k) = i + 100.0 * j + 1e4 * k;
+          vector(i, j, k) = Vec3(i + 0.25, -j - 0.5, 0.125 * k);
+        }
+      }
+    }
+  }
+  Array3<double> scalar;
+  Array3<Vec3> vector;
+};
+
+TEST_F(Vtk, StructuredGridXmlHasPointsAndCellArraysAtTheirOffsets) {
+  const std::string path = dir_.file("flow.vts");
+  const Array3<Vec3>& x = grid_.nodes;
+  const KnownCellFields f(x);
+  write_vts(path, x, {{"scalar", &f.scalar}, {"vector", &f.vector}});
+  const std::vector<char> bytes = read_bytes(path);
+  const std::string start = "<AppendedData encoding=\"raw\">\n   _";
+  const std::string text(bytes.begin(), bytes.end());
+  const std::size_t appended = text.find(start);
+  ASSERT_NE(appended, std::string::npos);
+  const std::size_t base = appended + start.size();
+
+  // Each block is its UInt64 byte count, then its doubles: points, then the arrays in order.
+  const std::size_t points = 24 * x.size();
+  const std::size_t cells = f.scalar.size();
+  EXPECT_EQ(cells, 864u);
+  const std::size_t scalar_at = 8 + points;
+  const std::size_t vector_at = scalar_at + 8 + 8 * cells;
+  const auto array = [](const std::string& name, int components, std::size_t offset) {
+    return "        <DataArray type=\"Float64\" Name=\"" + name + "\" NumberOfComponents=\"" +
+           std::to_string(components) + "\" format=\"appended\" offset=\"" +
+           std::to_string(offset) + "\"/>\n";
+  };
+  EXPECT_EQ(text.substr(0, appended),
+            "<?xml version=\"1.0\"?>\n"
+            "<VTKFile type=\"StructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+            "header_type=\"UInt64\">\n"
+            "  <StructuredGrid WholeExtent=\"0 9 0 16 0 6\">\n"
+            "    <Piece Extent=\"0 9 0 16 0 6\">\n"
+            "      <CellData>\n" +
+                array("scalar", 1, scalar_at) + array("vector", 3, vector_at) +
+                "      </CellData>\n"
+                "      <Points>\n" +
+                array("Points", 3, 0) +
+                "      </Points>\n"
+                "    </Piece>\n"
+                "  </StructuredGrid>\n  ");
+
+  ASSERT_EQ(native_at<std::uint64_t>(bytes, base), points);
+  for (std::size_t p = 0; p < x.size(); ++p) {
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_EQ(native_at<double>(bytes, base + 8 + 24 * p + 8 * c), x.data()[p][c]) << p;
+    }
+  }
+  ASSERT_EQ(native_at<std::uint64_t>(bytes, base + scalar_at), 8 * cells);
+  ASSERT_EQ(native_at<std::uint64_t>(bytes, base + vector_at), 24 * cells);
+  for (std::size_t n = 0; n < cells; ++n) {
+    ASSERT_EQ(native_at<double>(bytes, base + scalar_at + 8 + 8 * n), f.scalar.data()[n]) << n;
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_EQ(native_at<double>(bytes, base + vector_at + 8 + 24 * n + 8 * c),
+                f.vector.data()[n][c])
+          << n;
+    }
+  }
+  EXPECT_EQ(text.substr(base + vector_at + 8 + 24 * cells), "\n  </AppendedData>\n</VTKFile>\n");
+}
+
+TEST_F(Vtk, StructuredGridRefusesArraysNotOnePerCellAndBadNames) {
+  const std::string path = dir_.file("bad.vts");
+  const Array3<Vec3>& x = grid_.nodes;
+  const KnownCellFields f(x);
+  const Array3<double> nodal(x.ni(), x.nj(), x.nk(), 0.0);
+  const auto refused = [&](const std::vector<VtsCellArray>& cells, const std::string& message) {
+    try {
+      write_vts(path, x, cells);
+      ADD_FAILURE() << "accepted: " << message;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(path));
+  };
+  refused({{"scalar", &f.scalar}, {"nodal", &nodal}}, "'nodal': 10 x 17 x 7 values");
+  refused({{"scalar", &f.scalar}, {"scalar", &f.vector}}, "'scalar': name is repeated");
+  refused({{"a\"b", &f.scalar}}, "not plain XML text");
+  refused({{"", &f.scalar}}, "a cell array has an empty name");
+}
+
+TEST(Pvd, EntriesReadBackAndAStepWrittenAgainIsListedOnce) {
+  const ScratchDirectory dir;
+  const std::string path = dir.file("solution.pvd");
+  EXPECT_TRUE(read_pvd(path).empty());  // no file yet
+  add_to_pvd(path, {20.0, "b.vts"});
+  add_to_pvd(path, {0.1, "a.vts"});
+  add_to_pvd(path, {12.5, "c.vts"});
+  add_to_pvd(path, {20.0, "b.vts"});  // a resumed run writes b again
+  const std::vector<PvdEntry> expected{{0.1, "a.vts"}, {12.5, "c.vts"}, {20.0, "b.vts"}};
+  EXPECT_EQ(read_pvd(path), expected);
+  const std::vector<char> bytes = read_bytes(path);
+  EXPECT_EQ(std::string(bytes.begin(), bytes.end()),
+            "<?xml version=\"1.0\"?>\n"
+            "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+            "  <Collection>\n"
+            "    <DataSet timestep=\"0.1\" group=\"\" part=\"0\" file=\"a.vts\"/>\n"
+            "    <DataSet timestep=\"12.5\" group=\"\" part=\"0\" file=\"c.vts\"/>\n"
+            "    <DataSet timestep=\"20\" group=\"\" part=\"0\" file=\"b.vts\"/>\n"
+            "  </Collection>\n"
+            "</VTKFile>\n");
+}
+
+TEST(Pvd, DamagedCollectionIsReportedNamingIt) {
+  const ScratchDirectory dir;
+  const std::string path = dir.file("solution.pvd");
+  write_pvd(path, {{1.0, "a.vts"}, {2.0, "b.vts"}});
+  overwrite_bytes(path, 109, 1, 'x');  // the first DataSet line's "<"
+  expect_runtime_error_naming([&] { read_pvd(path); }, path, "line 4");
+  {
+    std::ofstream os(path);
+    os << "<?xml version=\"1.0\"?>\n";
+  }
+  expect_runtime_error_naming([&] { read_pvd(path); }, path, "not a ParaView collection");
+  EXPECT_THROW(write_pvd(path, {{1.0, "a<b.vts"}}), std::invalid_argument);
 }
 
 }  // namespace
