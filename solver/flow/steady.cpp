@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "bc/boundaries.hpp"
 #include "flow/diverged.hpp"
 #include "flow/free_stream.hpp"
 #include "grid/c_o_grid.hpp"
@@ -97,6 +98,10 @@ SteadyOutcome SteadySolver::solve(const std::function<void(const CycleRecord&)>&
       break;
     }
   }
+  // The state is U after the last coarse-grid correction; W still holds the last smoothing's.
+  // The final forces and breakdown, and the files written of them, describe U.
+  FlowLevel& L = multigrid_->finest();
+  bc::update_primitives_and_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);
   out.forces = forces();
   return out;
 }

@@ -589,6 +589,25 @@ TEST(WingMultigrid, LuSgsConvergesTheUpwindScheme) {
 // A restart measures its drop from its own first residual, or with drop_from free-stream from
 // the free stream's, the cold start's first: a restart from a solution converged 3 orders then
 // stops after one cycle, where from its own residual 10 cycles do not give it 3 orders more.
+// The forces and breakdown a solve ends with are those of the state it hands on (after the last
+// coarse-grid correction), so that a solution file and the figures reported with it agree.
+TEST(WingRestart, TheFinalForcesAndBreakdownAreThoseOfTheFinalState) {
+  const CaseSpec spec = coarse_case(10.0, 0.0, 12);
+  SteadySolver solver(spec);
+  const SteadyOutcome out = solver.solve();
+  SteadySolver again(spec);
+  again.set_state(solver.state());
+  const ForceCoefficients f = again.forces();
+  EXPECT_EQ(out.forces.CL, f.CL);
+  EXPECT_EQ(out.forces.Cl(), f.Cl());
+  const VortexBreakdown a = solver.breakdown();
+  const VortexBreakdown b = again.breakdown();
+  ASSERT_EQ(a.port.core.size(), b.port.core.size());
+  for (std::size_t n = 0; n < a.port.core.size(); ++n) {
+    EXPECT_EQ(a.port.core[n].axial_velocity, b.port.core[n].axial_velocity);
+  }
+}
+
 TEST(WingRestart, DropFromTheFreeStreamStopsAConvergedRestartAtOnce) {
   CaseSpec spec = coarse_case(10.0, 0.0, 200);
   spec.steady.residual_drop = 3.0;
