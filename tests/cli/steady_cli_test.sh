@@ -24,11 +24,20 @@ assert r["cycles"] == 40, r["cycles"]
 assert r["phi_deg"] == 10, r["phi_deg"]
 assert 0.0 < r["CL"] < 2.0 and math.isfinite(r["Cl"]), r
 assert r["Cl"] < 0.0, "a wing rolled starboard-up with its vortices intact rolls back: %g" % r["Cl"]
+for side in ("port", "starboard"):
+    b = r["breakdown"][side]
+    assert sorted(b) == ["deceleration_x", "helicity_x", "reversed_flow_x", "total_pressure_x"], b
+    assert all(x is None or 0.0 < x < 1.0 for x in b.values()), b
+    assert b["reversed_flow_x"] == r["breakdown_%s_x" % side], (b, r)
 ' || fail "result line is wrong: $(tail -n 1 "$dir/stdout")"
-for f in solution.h5 surface_cp.vtk solution.vts convergence.csv; do
+for f in solution.h5 surface_cp.vtk solution.vts convergence.csv core_port.csv core_starboard.csv; do
   [ -s "$dir/out/$f" ] || fail "missing $dir/out/$f"
 done
 [ "$(wc -l <"$dir/out/convergence.csv")" -eq 41 ] || fail "convergence.csv lacks rows"
+for side in port starboard; do
+  [ "$(head -n 1 "$dir/out/core_$side.csv")" = \
+    "x,y,z,axial_velocity,total_pressure_loss,helicity,core_radius" ] || fail "core_$side.csv header"
+done
 
 # 2. The solution file holds the resolved case (with the flags) and the state, for h5py alone.
 /usr/bin/python3 - "$dir/out/solution.h5" <<'PY' || fail "solution.h5 content"
