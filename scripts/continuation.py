@@ -18,6 +18,13 @@ no result.json. points.csv collects every point in the columns of `rollsim datab
 plus the four breakdown criteria per side, so scripts/plot_database.py plots it as it plots a
 database.
 
+With --unsteady-tau T, a point that reaches no steady state (stopped at its cycle limit) is then
+converged in time at its fixed phi (scripts/fixed_phi.py, in DIR/fixed, from its stalled
+solution, T convective times): points.csv gives the mean and the range of C_l and of the
+breakdown positions over the last three quarters of that run beside the stalled values. The
+sweep goes on from the stalled solution either way, so that the branch followed does not depend
+on the option.
+
     scripts/continuation.py --out runs/paper-jst --case studies/cases/paper-lu-sgs.json \
         --phi-min -36 --phi-max 36 --step 2
 """
@@ -29,6 +36,8 @@ import os
 import subprocess
 import sys
 import time
+
+import fixed_phi
 
 CRITERIA = ("reversed_flow_x", "deceleration_x", "total_pressure_x", "helicity_x")
 
@@ -56,11 +65,23 @@ def criteria_of(result, side):
     return [b.get(c) for c in CRITERIA]
 
 
+TIME_QUANTITIES = ("Cl", "breakdown_port_x", "breakdown_starboard_x")
+
+
+def time_columns(summary):
+    """The dual-time statistics of a point, empty where it was not flown in time."""
+    if summary is None:
+        return [""] * (1 + 3 * len(TIME_QUANTITIES))
+    return [repr(summary["to_tau"])] + [number(summary[q][stat]) for q in TIME_QUANTITIES
+                                        for stat in ("mean", "min", "max")]
+
+
 def write_points(out, done):
     header = ["sweep", "delta_deg", "phi_deg", "CL", "CD", "CY", "Cl", "Cm", "Cn", "cycles",
               "residual_drop_orders", "converged", "breakdown_port_x", "breakdown_starboard_x"]
     header += [f"port_{c}" for c in CRITERIA] + [f"starboard_{c}" for c in CRITERIA]
-    header += ["wall_s"]
+    header += ["wall_s", "time_tau"] + [f"{q}_time_{stat}" for q in TIME_QUANTITIES
+                                        for stat in ("mean", "min", "max")]
     tmp = os.path.join(out, "points.csv.tmp")
     with open(tmp, "w", newline="") as f:
         w = csv.writer(f)
@@ -71,7 +92,8 @@ def write_points(out, done):
             w.writerow([sweep, r["delta_deg"], r["phi_deg"], r["CL"], r["CD"], r["CY"], r["Cl"],
                         r["Cm"], r["Cn"], r["cycles"], r["residual_drop_orders"],
                         1 if r["converged"] else 0, number(port[0]), number(starboard[0])]
-                       + [number(x) for x in port + starboard] + [r.get("wall_s", "")])
+                       + [number(x) for x in port + starboard] + [r.get("wall_s", "")]
+                       + time_columns(r.get("time")))
     os.replace(tmp, os.path.join(out, "points.csv"))
 
 
@@ -92,11 +114,19 @@ def steady(a, phi, out, start, extra):
         return json.loads(log.read().strip().splitlines()[-1])
 
 
+def time_note(result):
+    t = result.get("time")
+    if t is None:
+        return ""
+    cl = t["Cl"]
+    return f"  in time to tau {t['to_tau']:g}: Cl {cl['mean']:+.4e} ({cl['min']:+.4e} to {cl['max']:+.4e})"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", required=True, help="directory of the points")
     ap.add_argument("--case", required=True, help="case file of the steady solutions")
-    ap.add_argument("--rollsim", default="build/solver/app/rollsim")
+    ap.add_argument("--rollsim", default="build/bin/rollsim")
     ap.add_argument("--phi-min", type=float, default=-36.0)
     ap.add_argument("--phi-max", type=float, default=36.0)
     ap.add_argument("--step", type=float, default=2.0)
@@ -110,6 +140,9 @@ def main():
     ap.add_argument("--no-down", action="store_true", help="the up sweep only")
     ap.add_argument("--min-cycles", type=int, default=20,
                     help="cycles a restarted point runs before its residual may stop it")
+    ap.add_argument("--unsteady-tau", type=float, default=0.0,
+                    help="convective times of dual time at fixed phi for a point that reaches "
+                    "no steady state (0: none)")
     a = ap.parse_args()
 
     up = phis(a.phi_min, a.phi_max, a.step)
@@ -139,6 +172,12 @@ def main():
             result["cycles"] += settle_cycles
             result["settle_cycles"] = settle_cycles
             result["wall_s"] += settle_s
+            if a.unsteady_tau > 0 and not result["converged"]:
+                fixed = os.path.join(d, "fixed")
+                fixed_phi.run(a.rollsim, a.case, phi, a.delta, os.path.join(d, "solution.h5"),
+                              fixed, a.unsteady_tau, a.set)
+                result["time"] = fixed_phi.summary(os.path.join(fixed, "history.csv"),
+                                                   a.unsteady_tau / 4)
             tmp = result_file + ".tmp"
             with open(tmp, "w") as f:
                 json.dump(result, f)
@@ -153,7 +192,7 @@ def main():
               f"cycles {result['cycles']:4d}  drop {result['residual_drop_orders']:.2f}"
               f"{'' if result['converged'] else ' (not converged)'}  breakdown port "
               f"{'-' if port is None else f'{port:.3f}'} starboard "
-              f"{'-' if starboard is None else f'{starboard:.3f}'}  "
+              f"{'-' if starboard is None else f'{starboard:.3f}'}{time_note(result)}  "
               f"{time.monotonic() - t0:.0f} s", flush=True)
 
 

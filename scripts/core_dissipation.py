@@ -9,6 +9,13 @@ second-difference coefficient eps2 = vis2 nu and the fourth-difference one
 eps4 = max(0, vis4 / 64 - eps2). Where eps2 exceeds vis4 / 64 the fourth difference is off and
 the first-order second difference alone damps the core.
 
+For a Roe-MUSCL solution (numerics.scheme roe-muscl) the same planes give instead van Albada's
+smoothness factor s of the MUSCL reconstruction (flux/muscl.hpp), s = max(0, (2 D- D+ + eps) /
+(D-^2 + D+^2 + eps)) with D-, D+ the primitive differences on either side of a cell: 1 where the
+data are smooth (the unlimited third-order face value), 0 at an extremum (first order). Per cell
+the least s over the five primitive variables and the three directions, the most limited face
+value the cell gives.
+
 Usage: scripts/core_dissipation.py [--plot OUT.png] [--json OUT.json] DIR [DIR=LABEL ...]
 Reads DIR/solution.h5 and DIR/core_{port,starboard}.csv (`rollsim steady --out DIR`); the case
 in solution.h5 gives vis2 and vis4. The plot shows the sensor and eps2 / kappa4 in the three
@@ -34,6 +41,7 @@ def load(path):
     rho = U[..., 0]
     vel = U[..., 1:4] / rho[..., None]
     p = (gamma - 1.0) * (U[..., 4] - 0.5 * rho * (vel ** 2).sum(-1))
+    W = np.concatenate([rho[..., None], vel, p[..., None]], axis=-1)
     centres = 0.125 * sum(nodes[a:nodes.shape[0] - 1 + a, b:nodes.shape[1] - 1 + b,
                                 c:nodes.shape[2] - 1 + c]
                           for a in (0, 1) for b in (0, 1) for c in (0, 1))
@@ -42,29 +50,47 @@ def load(path):
         with open(os.path.join(path, f"core_{side}.csv")) as f:
             rows = list(csv.DictReader(f))
         cores[side] = {k: np.array([float(r[k]) for r in rows]) for k in rows[0]} if rows else None
-    return case, p, nodes, centres, cores
+    return case, W, nodes, centres, cores
 
 
-def sensor(p):
-    """The largest of the three directions' cell sensors; 0 in the boundary cells of a direction."""
-    nu = np.zeros_like(p)
+def per_direction(field, cell_value, boundary_value, combine):
+    """combine over the three directions of cell_value(minus, centre, plus), a cell function of
+    the neighbours along a direction; boundary_value in the boundary cells of a direction, whose
+    faces take ghost cells this file does not hold."""
+    result = None
     for axis in range(3):
-        m = np.roll(p, 1, axis)
-        q = np.roll(p, -1, axis)
-        s = np.abs(q + m - 2.0 * p) / (q + m + 2.0 * p)
+        v = cell_value(np.roll(field, 1, axis), field, np.roll(field, -1, axis))
         edge = [slice(None)] * 3
         for end in (0, -1):
             edge[axis] = end
-            s[tuple(edge)] = 0.0
-        nu = np.maximum(nu, s)
-    return nu
+            v[tuple(edge)] = boundary_value
+        result = v if result is None else combine(result, v)
+    return result
 
 
-def station_analysis(case, centres, cores, nu):
-    diss = case["numerics"]["dissipation"]
-    kappa2, kappa4 = diss["vis2"], diss["vis4"] / 64.0
-    eps2 = kappa2 * nu
-    eps4 = np.maximum(0.0, kappa4 - eps2)
+def sensor(p):
+    """The largest of the three directions' cell sensors; 0 in the boundary cells."""
+    return per_direction(p, lambda m, c, q: np.abs(q + m - 2.0 * c) / (q + m + 2.0 * c), 0.0,
+                         np.maximum)
+
+
+def van_albada_least(W, epsilon):
+    """Per cell the least van Albada factor over the primitive variables and the directions; 1 in
+    the boundary cells."""
+    def least(m, c, q):
+        d_minus, d_plus = c - m, q - c
+        return np.maximum((2.0 * d_minus * d_plus + epsilon)
+                          / (d_minus ** 2 + d_plus ** 2 + epsilon), 0.0).min(axis=-1)
+    return per_direction(W, least, 1.0, np.minimum)
+
+
+def is_upwind(case):
+    return case["numerics"]["scheme"] == "roe-muscl"
+
+
+def station_rows(centres, cores, statistics):
+    """Per station and side: the core's size and cells, and statistics(i, inside), a dict of
+    figures over the core cells of station plane i (only where the core has cells)."""
     out = []
     for x_target in STATIONS:
         for side, core in cores.items():
@@ -72,27 +98,44 @@ def station_analysis(case, centres, cores, nu):
                 continue
             n = int(np.argmin(np.abs(core["x"] - x_target)))
             c = np.array([core["x"][n], core["y"][n], core["z"][n]])
-            r = core["core_radius"][n]
             i = int(np.argmin(np.abs(centres[0, :, :, 0].mean(axis=0) - c[0])))
-            plane = centres[:, :, i, :]
-            dist = np.linalg.norm(plane[..., 1:] - c[1:], axis=-1)
-            inside = dist <= r
+            inside = np.linalg.norm(centres[:, :, i, 1:] - c[1:], axis=-1) <= core["core_radius"][n]
             count = int(inside.sum())
             row = {"x_target": x_target, "side": side, "x": float(c[0]), "i": i,
-                   "core_radius": float(r), "cells_in_core": count,
+                   "core_radius": float(core["core_radius"][n]), "cells_in_core": count,
                    "cells_across": float(2.0 * np.sqrt(count / np.pi)),
                    "total_pressure_loss": float(core["total_pressure_loss"][n])}
             if count:
-                row.update({"nu_max": float(nu[:, :, i][inside].max()),
-                            "nu_mean": float(nu[:, :, i][inside].mean()),
-                            "eps2_over_kappa4_max": float(eps2[:, :, i][inside].max() / kappa4),
-                            "eps2_over_kappa4_mean": float(eps2[:, :, i][inside].mean() / kappa4),
-                            "share_eps4_off": float((eps4[:, :, i][inside] == 0.0).mean())})
+                row.update(statistics(i, inside))
             out.append(row)
-    return out, kappa2, kappa4
+    return out
 
 
-def plot(out_png, label, nodes, nu, kappa2, kappa4, rows):
+def limiter_analysis(centres, cores, s_min):
+    def statistics(i, inside):
+        here = s_min[:, :, i][inside]
+        return {"s_min": float(here.min()), "s_mean": float(here.mean()),
+                "share_s_below_half": float((here < 0.5).mean())}
+    return station_rows(centres, cores, statistics)
+
+
+def station_analysis(case, centres, cores, nu):
+    diss = case["numerics"]["dissipation"]
+    kappa2, kappa4 = diss["vis2"], diss["vis4"] / 64.0
+    eps2 = kappa2 * nu
+    eps4 = np.maximum(0.0, kappa4 - eps2)
+
+    def statistics(i, inside):
+        return {"nu_max": float(nu[:, :, i][inside].max()),
+                "nu_mean": float(nu[:, :, i][inside].mean()),
+                "eps2_over_kappa4_max": float(eps2[:, :, i][inside].max() / kappa4),
+                "eps2_over_kappa4_mean": float(eps2[:, :, i][inside].mean() / kappa4),
+                "share_eps4_off": float((eps4[:, :, i][inside] == 0.0).mean())}
+    return station_rows(centres, cores, statistics), kappa2, kappa4
+
+
+def plot(out_png, label, nodes, panels, rows):
+    """panels: (field per cell, name, upper end of the colour scale or None for its maximum)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -107,9 +150,8 @@ def plot(out_png, label, nodes, nu, kappa2, kappa4, rows):
         y = 0.5 * (nodes[:, :, i, 1] + nodes[:, :, i + 1, 1])
         z = 0.5 * (nodes[:, :, i, 2] + nodes[:, :, i + 1, 2])
         k_top = nodes.shape[0] // 2
-        for row, (field, name, vmax) in enumerate(
-                [(nu[:, :, i], "JST sensor nu", None),
-                 (kappa2 * nu[:, :, i] / kappa4, "eps2 / kappa4", 2.0)]):
+        for row, (volume, name, vmax) in enumerate(panels):
+            field = volume[:, :, i]
             ax = axes[row][col]
             m = ax.pcolormesh(y[:k_top + 1], z[:k_top + 1], field[:k_top], shading="flat",
                               vmin=0.0, vmax=vmax if vmax else max(field[:k_top].max(), 1e-12),
@@ -140,25 +182,38 @@ def main():
     for n, entry in enumerate(a.dirs):
         path, _, label = entry.partition("=")
         label = label or os.path.basename(os.path.normpath(path))
-        case, p, nodes, centres, cores = load(path)
-        nu = sensor(p)
-        rows, kappa2, kappa4 = station_analysis(case, centres, cores, nu)
+        case, W, nodes, centres, cores = load(path)
+        if is_upwind(case):
+            epsilon = case["numerics"]["upwind"]["limiter_epsilon"]
+            s_min = van_albada_least(W, epsilon)
+            rows = limiter_analysis(centres, cores, s_min)
+            panels = [(s_min, "van Albada s, least", 1.0),
+                      (van_albada_least(W[..., 4:5], epsilon), "van Albada s of p", 1.0)]
+            heading = f"Roe-MUSCL, limiter epsilon {epsilon:g}"
+        else:
+            nu = sensor(W[..., 4])
+            rows, kappa2, kappa4 = station_analysis(case, centres, cores, nu)
+            panels = [(nu, "JST sensor nu", None), (kappa2 * nu / kappa4, "eps2 / kappa4", 2.0)]
+            heading = f"vis2 {kappa2}, vis4/64 {kappa4:.5f}"
         for r in rows:
             core = cores[r["side"]]
             m = int(np.argmin(np.abs(core["x"] - r["x_target"])))
             r["core_y"], r["core_z"] = float(core["y"][m]), float(core["z"][m])
         table[label] = rows
-        print(f"{label} ({case['grid']['preset']}, vis2 {kappa2}, vis4/64 {kappa4:.5f})")
+        print(f"{label} ({case['grid']['preset']}, {heading})")
         for r in rows:
             extra = ""
-            if r["cells_in_core"]:
+            if r["cells_in_core"] and is_upwind(case):
+                extra = (f"  s min {r['s_min']:.3f} mean {r['s_mean']:.3f}  s < 0.5 in "
+                         f"{100 * r['share_s_below_half']:.0f} %")
+            elif r["cells_in_core"]:
                 extra = (f"  nu max {r['nu_max']:.4f} mean {r['nu_mean']:.4f}  eps2/kappa4 max "
                          f"{r['eps2_over_kappa4_max']:.2f} mean {r['eps2_over_kappa4_mean']:.2f}"
                          f"  eps4 off in {100 * r['share_eps4_off']:.0f} %")
             print(f"  x {r['x']:.3f} {r['side']:9s} radius {r['core_radius']:.4f}  "
                   f"cells across {r['cells_across']:4.1f}{extra}")
         if a.plot and n == 0:
-            plot(a.plot, label, nodes, nu, kappa2, kappa4, rows)
+            plot(a.plot, label, nodes, panels, rows)
     if a.json:
         with open(a.json, "w") as f:
             json.dump(table, f, indent=1)

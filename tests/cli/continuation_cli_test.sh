@@ -2,11 +2,12 @@
 # SPDX-License-Identifier: MIT
 # scripts/continuation.py on the tiny grid: the up and down sweeps in order, each restarted point
 # settled first, points.csv with the four breakdown criteria per side, a second call that solves
-# nothing again, and a mirror-symmetric loop. Usage: continuation_cli_test.sh ROLLSIM SCRATCH
+# nothing again, and a mirror-symmetric loop; with --unsteady-tau, the points that reach no steady
+# state flown in time at their fixed phi, their statistics in points.csv. Usage: continuation_cli_test.sh ROLLSIM SCRATCH
 set -euo pipefail
 source "$(dirname "$0")/cli_common.sh" continuation "$@"
 out="$dir/loop"
-rm -rf "$out" "$dir/case.json" "$dir/first" "$dir/second"
+rm -rf "$out" "$dir/case.json" "$dir/first" "$dir/second" "$dir/stalled" "$dir/stalled.json"
 cat >"$dir/case.json" <<'JSON'
 {"name": "tiny continuation", "grid": {"preset": "tiny"},
  "steady": {"max_cycles": 60, "residual_drop": 4.0, "drop_from": "free-stream"}}
@@ -52,5 +53,30 @@ scale = abs(float(up2["Cl"]))
 assert scale > 1e-5, up2
 assert abs(float(up2["Cl"]) - float(down2["Cl"])) < 0.03 * scale, (up2, down2)
 assert abs(float(up2["Cl"]) + float(down_m2["Cl"])) < 0.03 * scale, (up2, down_m2)
+PY
+
+# A cycle limit far below the residual drop: no point converges, so each is flown in time.
+cat >"$dir/stalled.json" <<'JSON'
+{"name": "tiny stalled", "grid": {"preset": "tiny"},
+ "steady": {"max_cycles": 6, "residual_drop": 8.0},
+ "time": {"dtau": 0.5, "inner_max_cycles": 30, "inner_residual_drop": 2.0}}
+JSON
+/usr/bin/python3 "$script" --rollsim "$rollsim" --case "$dir/stalled.json" --out "$dir/stalled" \
+  --phi-min 0 --phi-max 2 --step 2 --no-down --min-cycles 0 --unsteady-tau 2 >"$dir/third" ||
+  fail "the continuation with --unsteady-tau failed: $(cat "$dir/third")"
+grep -q "in time to tau 2: Cl" "$dir/third" || fail "no point reported in time: $(cat "$dir/third")"
+/usr/bin/python3 - "$dir/stalled" <<'PY' || fail "points.csv of the points flown in time"
+import csv, sys
+out = sys.argv[1]
+rows = list(csv.DictReader(open(f"{out}/points.csv")))
+assert len(rows) == 2, rows
+for r in rows:
+    assert r["converged"] == "0", r
+    assert float(r["time_tau"]) == 2.0, r
+    history = list(csv.DictReader(open(f"{out}/up_{float(r['phi_deg']):+.2f}/fixed/history.csv")))
+    assert len(history) == 5 and float(history[-1]["tau"]) == 2.0, history
+    late = [float(h["Cl"]) for h in history if float(h["tau"]) >= 0.5]
+    assert float(r["Cl_time_min"]) == min(late) and float(r["Cl_time_max"]) == max(late), (r, late)
+    assert float(r["Cl_time_min"]) <= float(r["Cl_time_mean"]) <= float(r["Cl_time_max"]), r
 PY
 echo "continuation cli: ok"
