@@ -11,28 +11,14 @@ watches the runs already there instead of queueing them again.
 """
 import argparse
 import hashlib
-import json
 import os
 import sys
 import time
-import urllib.error
-import urllib.request
 
-
-def call(url, method="GET", body=None, headers=None):
-    req = urllib.request.Request(url, data=body, method=method, headers=headers or {})
-    try:
-        with urllib.request.urlopen(req, timeout=30) as r:
-            return r.status, r.read()
-    except urllib.error.HTTPError as e:
-        return e.code, e.read()
-
-
-def get(url):
-    status, body = call(url)
-    if status != 200:
-        sys.exit(f"GET {url}: {status} {body[:300]!r}")
-    return json.loads(body)
+# The client from this checkout, so that the script runs without installing it.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "clients",
+                                "python"))
+from rollsim_client import ApiError, Client  # noqa: E402
 
 
 def label(run):
@@ -43,6 +29,15 @@ def minutes(seconds):
     return "-" if seconds is None else f"{seconds / 60:.1f} min"
 
 
+def print_runs(runs):
+    stamp = time.strftime("%H:%M:%S")
+    for r in runs:
+        phi = "-" if r["phi_deg"] is None else f"{r['phi_deg']:+7.2f}"
+        print(f"{stamp} run {r['id']:3d} {label(r):28s} {r['state']:9s} "
+              f"tau {r['tau']:6.1f}/{r['tau_end']:g}  phi {phi} deg  left {minutes(r['eta_s'])}")
+    sys.stdout.flush()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("url")
@@ -50,46 +45,32 @@ def main():
     parser.add_argument("out")
     parser.add_argument("--token", default=os.environ.get("ROLLSIM_TOKEN", ""))
     args = parser.parse_args()
-    text = open(args.study, "rb").read()
-    headers = {"Content-Type": "application/json",
-               "Idempotency-Key": "file-" + hashlib.sha256(text).hexdigest()[:32]}
-    if args.token:
-        headers["Authorization"] = "Bearer " + args.token
-    status, body = call(args.url + "/api/studies", "POST", text, headers)
-    if status not in (200, 202):
-        sys.exit(f"submission refused ({status}):\n{json.dumps(json.loads(body), indent=2)}")
-    study = json.loads(body)
+    client = Client(args.url, args.token or None)
+    with open(args.study, "rb") as f:
+        key = "file-" + hashlib.sha256(f.read()).hexdigest()[:32]
+    try:
+        study = client.submit(args.study, idempotency_key=key)
+    except ApiError as e:
+        sys.exit(f"submission refused ({e.status} {e.title}): {e.detail}\n" +
+                 "".join(f"  {p['path']}: {p['detail']}\n" for p in e.errors))
     print(f"study {study['id']} '{study['name']}': {study['runs_total']} runs "
-          f"({'queued' if status == 202 else 'submitted before'})")
+          f"({'queued' if study['created'] else 'submitted before'})")
     print(f"watch it at {args.url}/ (study {study['id']}); Ctrl-C stops watching, not the runs")
-    runs_url = f"{args.url}/api/studies/{study['id']}/runs?page_size=1000"
-    while True:
-        runs = get(runs_url)["items"]
-        stamp = time.strftime("%H:%M:%S")
-        for r in runs:
-            phi = "-" if r["phi_deg"] is None else f"{r['phi_deg']:+7.2f}"
-            print(f"{stamp} run {r['id']:3d} {label(r):28s} {r['state']:9s} "
-                  f"tau {r['tau']:6.1f}/{r['tau_end']:g}  phi {phi} deg  left {minutes(r['eta_s'])}")
-        if all(r["state"] not in ("queued", "running") for r in runs):
-            break
-        sys.stdout.flush()
-        time.sleep(5)
+    runs = client.wait(study, poll=5, progress=False, on_update=print_runs)
 
     print("\noutcomes (the end of each run, then its holds):")
     print(f"{'run':>4} {'parameters':28s} {'window tau':>13} {'class':13s} {'branch':16s} "
           f"{'phi_eq':>8}")
     for r in runs:
-        outcomes = get(f"{args.url}/api/runs/{r['id']}/outcomes")["outcomes"]
-        for o in sorted(outcomes, key=lambda o: o["kind"] != "end"):
+        for o in sorted(client.outcomes(run=r), key=lambda o: o["kind"] != "end"):
             phi = "-" if o["phi_eq_deg"] is None else f"{o['phi_eq_deg']:+8.2f}"
             print(f"{r['id']:4d} {label(r) if o['kind'] == 'end' else '  ' + o['kind']:28s} "
                   f"{o['tau_start']:6.1f}-{o['tau_end']:<6.1f} {o['classification']:13s} "
                   f"{o['branch']:16s} {phi}")
         directory = os.path.join(args.out, f"run-{r['id']}")
         os.makedirs(directory, exist_ok=True)
-        status, csv = call(f"{args.url}/api/runs/{r['id']}/history?format=csv")
         with open(os.path.join(directory, "history.csv"), "wb") as f:
-            f.write(csv)
+            f.write(client.history_csv(r))
     with open(os.path.join(args.out, "plot_args.txt"), "w") as f:
         for r in runs:
             f.write(f"{os.path.join(args.out, 'run-' + str(r['id']))}=run {r['id']}: {label(r)}\n")
