@@ -103,3 +103,4 @@ add_service_scenarios(service_e2e_test study_lifecycle worker_killed server_kill
 add_service_scenarios(service_robustness_test bad_inputs corrupt_checkpoint concurrency)
 add_service_scenarios(service_models_test models database_remote)
 include(e2e/web_tests.cmake)
+add_subdirectory(docs)

@@ -8,12 +8,12 @@ rollsim-server with a worker and a token, a tiny study driven by the installed c
 Usage: client_python_test.py ROLLSIM_SERVER ROLLSIM_WORKER SCRATCH_DIR
 """
 import os
-import re
 import shutil
 import signal
 import subprocess
 import sys
-import time
+
+from live_server import start_server
 
 SERVER, WORKER, SCRATCH = sys.argv[1:4]
 SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -36,32 +36,13 @@ def install(venv):
                     "--no-build-isolation", source], check=True)
 
 
-def start_server(home):
-    log_path = os.path.join(home, "server.log")
-    with open(log_path, "w") as log:
-        server = subprocess.Popen(
-            [SERVER, "--db", os.path.join(home, "study.sqlite"), "--data",
-             os.path.join(home, "data"), "--port", "0", "--workers", "1", "--worker-binary",
-             WORKER, "--token", TOKEN, "--worker-arg=--poll=0.2", "--worker-arg=--report-every=0.2"],
-            stdout=log, stderr=subprocess.STDOUT, env=dict(os.environ, OMP_NUM_THREADS="1"))
-    deadline = time.time() + 30
-    while time.time() < deadline and server.poll() is None:
-        with open(log_path) as log:
-            match = re.search(r"listening on (http://[0-9.]+:[0-9]+)/", log.read())
-        if match:
-            return server, match.group(1)
-        time.sleep(0.1)
-    server.kill()
-    fail("the server did not say where it listens:\n" + open(log_path).read())
-
-
 def main():
     shutil.rmtree(SCRATCH, ignore_errors=True)
     os.makedirs(SCRATCH)
     venv = os.path.join(SCRATCH, "venv")
     install(venv)
     python = os.path.join(venv, "bin", "python")
-    server, url = start_server(SCRATCH)
+    server, url = start_server(SERVER, SCRATCH, TOKEN, workers=1, worker=WORKER)
     try:
         study = os.path.join(SCRATCH, "watched.json")
         subprocess.run([python, os.path.join(SOURCE, "tests", "docs", "client_tiny_study.py"),
