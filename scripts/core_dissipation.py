@@ -13,8 +13,8 @@ For a Roe-MUSCL solution (numerics.scheme roe-muscl) the same planes give instea
 smoothness factor s of the MUSCL reconstruction (flux/muscl.hpp), s = max(0, (2 D- D+ + eps) /
 (D-^2 + D+^2 + eps)) with D-, D+ the primitive differences on either side of a cell: 1 where the
 data are smooth (the unlimited third-order face value), 0 at an extremum (first order). Per cell
-the least s over the five primitive variables and the three directions, the most limited face
-value the cell gives.
+and primitive variable the least s over the three directions, its mean over the core and the
+share of core cells where it is below 1/2; the planes show it for u and p.
 
 Usage: scripts/core_dissipation.py [--plot OUT.png] [--json OUT.json] DIR [DIR=LABEL ...]
 Reads DIR/solution.h5 and DIR/core_{port,starboard}.csv (`rollsim steady --out DIR`); the case
@@ -75,13 +75,13 @@ def sensor(p):
 
 
 def van_albada_least(W, epsilon):
-    """Per cell the least van Albada factor over the primitive variables and the directions; 1 in
-    the boundary cells."""
-    def least(m, c, q):
+    """Per cell and primitive variable the least van Albada factor over the directions; 1 in the
+    boundary cells."""
+    def factor(m, c, q):
         d_minus, d_plus = c - m, q - c
         return np.maximum((2.0 * d_minus * d_plus + epsilon)
-                          / (d_minus ** 2 + d_plus ** 2 + epsilon), 0.0).min(axis=-1)
-    return per_direction(W, least, 1.0, np.minimum)
+                          / (d_minus ** 2 + d_plus ** 2 + epsilon), 0.0)
+    return per_direction(W, factor, 1.0, np.minimum)
 
 
 def is_upwind(case):
@@ -111,11 +111,17 @@ def station_rows(centres, cores, statistics):
     return out
 
 
-def limiter_analysis(centres, cores, s_min):
+PRIMITIVES = ("rho", "u", "v", "w", "p")
+
+
+def limiter_analysis(centres, cores, s_var):
     def statistics(i, inside):
-        here = s_min[:, :, i][inside]
-        return {"s_min": float(here.min()), "s_mean": float(here.mean()),
-                "share_s_below_half": float((here < 0.5).mean())}
+        row = {}
+        for v, name in enumerate(PRIMITIVES):
+            here = s_var[:, :, i, v][inside]
+            row[f"s_mean_{name}"] = float(here.mean())
+            row[f"share_s_below_half_{name}"] = float((here < 0.5).mean())
+        return row
     return station_rows(centres, cores, statistics)
 
 
@@ -185,10 +191,10 @@ def main():
         case, W, nodes, centres, cores = load(path)
         if is_upwind(case):
             epsilon = case["numerics"]["upwind"]["limiter_epsilon"]
-            s_min = van_albada_least(W, epsilon)
-            rows = limiter_analysis(centres, cores, s_min)
-            panels = [(s_min, "van Albada s, least", 1.0),
-                      (van_albada_least(W[..., 4:5], epsilon), "van Albada s of p", 1.0)]
+            s_var = van_albada_least(W, epsilon)
+            rows = limiter_analysis(centres, cores, s_var)
+            panels = [(s_var[..., 1], "van Albada s of u", 1.0),
+                      (s_var[..., 4], "van Albada s of p", 1.0)]
             heading = f"Roe-MUSCL, limiter epsilon {epsilon:g}"
         else:
             nu = sensor(W[..., 4])
@@ -204,8 +210,10 @@ def main():
         for r in rows:
             extra = ""
             if r["cells_in_core"] and is_upwind(case):
-                extra = (f"  s min {r['s_min']:.3f} mean {r['s_mean']:.3f}  s < 0.5 in "
-                         f"{100 * r['share_s_below_half']:.0f} %")
+                extra = ("  van Albada s mean (share below 0.5): "
+                         + " ".join(f"{n} {r['s_mean_' + n]:.2f} "
+                                    f"({100 * r['share_s_below_half_' + n]:.0f} %)"
+                                    for n in PRIMITIVES))
             elif r["cells_in_core"]:
                 extra = (f"  nu max {r['nu_max']:.4f} mean {r['nu_mean']:.4f}  eps2/kappa4 max "
                          f"{r['eps2_over_kappa4_max']:.2f} mean {r['eps2_over_kappa4_mean']:.2f}"
