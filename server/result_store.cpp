@@ -3,7 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <initializer_list>
+#include <iterator>
 #include <limits>
 #include <string_view>
 
@@ -40,11 +40,24 @@ flow::StepRecord read_step_record(const Statement& s) {
   return r;
 }
 
+// The columns of a point after run_id, as apply_report binds them and database_points reads
+// them: the breakdown fields last.
+std::string point_columns() {
+  std::string columns =
+      "item, sweep, delta_deg, phi_deg, CL_lift, CD, CY, Cl_roll, Cm, Cn, cycles, "
+      "residual_drop_orders, converged";
+  for (const flow::PointBreakdownField& b : flow::kPointBreakdownFields) {
+    columns += std::string(", ") + b.name;
+  }
+  return columns;
+}
+constexpr int kPointColumnsBeforeBreakdown = 13;
+
 // The members of the JSON object `j` at path `at`, read as from_json promises: each one there
 // with its type, and none that `known` does not list.
 class Members {
  public:
-  Members(const json& j, std::string at, std::initializer_list<std::string_view> known)
+  Members(const json& j, std::string at, const std::vector<std::string_view>& known)
       : j_(j), at_(std::move(at)) {
     if (!j_.is_object()) throw JsonFieldError(at_, "must be an object");
     for (const auto& [key, value] : j_.items()) {
@@ -99,6 +112,10 @@ class Members {
   }
   std::optional<double> optional_number(std::string_view key) const {
     return is_null(key) ? std::nullopt : std::optional(number(key));
+  }
+  // A member that senders older than it leave out: none then, as when null.
+  std::optional<double> newer_optional_number(std::string_view key) const {
+    return j_.contains(key) ? optional_number(key) : std::nullopt;
   }
   std::optional<int> optional_integer(std::string_view key) const {
     return is_null(key) ? std::nullopt : std::optional(integer(key));
@@ -244,17 +261,23 @@ void ResultStore::apply_report(const Lease& lease, const ProgressReport& report,
     row.run();
     row.reset();
   }
-  Statement point(
-      db_,
-      "INSERT INTO database_points (run_id, item, sweep, delta_deg, phi_deg, CL_lift, "
-      "CD, CY, Cl_roll, Cm, Cn, cycles, residual_drop_orders, converged, "
-      "breakdown_port_x, breakdown_starboard_x) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  std::string placeholders = "?";
+  for (int n = 0; n < kPointColumnsBeforeBreakdown + std::ssize(flow::kPointBreakdownFields); ++n) {
+    placeholders += ",?";
+  }
+  Statement point(db_,
+                  "INSERT INTO database_points (run_id, " + point_columns() + ") VALUES (" +
+                      placeholders + ")");
   for (const DatabasePointRow& p : report.points) {
     point.bind(1, lease.run_id).bind(2, p.item).bind(3, p.sweep).bind(4, p.delta_deg);
     point.bind(5, p.phi_deg).bind(6, p.CL).bind(7, p.CD).bind(8, p.CY).bind(9, p.Cl);
     point.bind(10, p.Cm).bind(11, p.Cn).bind(12, p.cycles).bind(13, p.residual_drop_orders);
-    point.bind(14, p.converged ? 1 : 0).bind(15, p.breakdown_port_x);
-    point.bind(16, p.breakdown_starboard_x).run();
+    point.bind(14, p.converged ? 1 : 0);
+    int column = kPointColumnsBeforeBreakdown + 2;
+    for (const flow::PointBreakdownField& b : flow::kPointBreakdownFields) {
+      point.bind(column++, flow::breakdown_field(p, b));
+    }
+    point.run();
     point.reset();
   }
   const double now = now_s();
@@ -403,9 +426,7 @@ std::optional<std::int64_t> ResultStore::complete_database(const Lease& lease,
 
 std::vector<DatabasePointRow> ResultStore::database_points(std::int64_t run_id) {
   Statement s(db_,
-              "SELECT item, sweep, delta_deg, phi_deg, CL_lift, CD, CY, Cl_roll, Cm, Cn, cycles, "
-              "residual_drop_orders, converged, breakdown_port_x, breakdown_starboard_x FROM "
-              "database_points WHERE run_id = ? ORDER BY item");
+              "SELECT " + point_columns() + " FROM database_points WHERE run_id = ? ORDER BY item");
   s.bind(1, run_id);
   std::vector<DatabasePointRow> out;
   while (s.step()) {
@@ -422,8 +443,13 @@ std::vector<DatabasePointRow> ResultStore::database_points(std::int64_t run_id) 
                    static_cast<int>(s.int64(10)),
                    s.real(11),
                    s.int64(12) == 1,
-                   s.opt_real(13),
-                   s.opt_real(14)});
+                   {},
+                   {}});
+    DatabasePointRow& p = out.back();
+    int column = kPointColumnsBeforeBreakdown;
+    for (const flow::PointBreakdownField& b : flow::kPointBreakdownFields) {
+      flow::breakdown_field(p, b) = s.opt_real(column++);
+    }
   }
   return out;
 }
@@ -539,26 +565,28 @@ DatabasePointRow point_row(int item, const flow::DatabasePoint& p) {
           p.cycles,
           p.residual_drop_orders,
           p.converged,
-          p.breakdown_port_x,
-          p.breakdown_starboard_x};
+          p.breakdown_port,
+          p.breakdown_starboard};
 }
 
 json to_json(const DatabasePointRow& p) {
-  return {{"item", p.item},
-          {"sweep", p.sweep},
-          {"delta_deg", p.delta_deg},
-          {"phi_deg", p.phi_deg},
-          {"CL", p.CL},
-          {"CD", p.CD},
-          {"CY", p.CY},
-          {"Cl", p.Cl},
-          {"Cm", p.Cm},
-          {"Cn", p.Cn},
-          {"cycles", p.cycles},
-          {"residual_drop_orders", p.residual_drop_orders},
-          {"converged", p.converged},
-          {"breakdown_port_x", json_or_null(p.breakdown_port_x)},
-          {"breakdown_starboard_x", json_or_null(p.breakdown_starboard_x)}};
+  json j = {{"item", p.item},
+            {"sweep", p.sweep},
+            {"delta_deg", p.delta_deg},
+            {"phi_deg", p.phi_deg},
+            {"CL", p.CL},
+            {"CD", p.CD},
+            {"CY", p.CY},
+            {"Cl", p.Cl},
+            {"Cm", p.Cm},
+            {"Cn", p.Cn},
+            {"cycles", p.cycles},
+            {"residual_drop_orders", p.residual_drop_orders},
+            {"converged", p.converged}};
+  for (const flow::PointBreakdownField& b : flow::kPointBreakdownFields) {
+    j[b.name] = json_or_null(flow::breakdown_field(p, b));
+  }
+  return j;
 }
 
 json to_json(const ProgressReport& p) {
@@ -647,23 +675,21 @@ void from_json(const json& j, flow::StepRecord& r, const std::string& at) {
 }
 
 void from_json(const json& j, DatabasePointRow& p, const std::string& at) {
-  const Members m(j,
-                  at,
-                  {"item",
-                   "sweep",
-                   "delta_deg",
-                   "phi_deg",
-                   "CL",
-                   "CD",
-                   "CY",
-                   "Cl",
-                   "Cm",
-                   "Cn",
-                   "cycles",
-                   "residual_drop_orders",
-                   "converged",
-                   "breakdown_port_x",
-                   "breakdown_starboard_x"});
+  std::vector<std::string_view> known = {"item",
+                                         "sweep",
+                                         "delta_deg",
+                                         "phi_deg",
+                                         "CL",
+                                         "CD",
+                                         "CY",
+                                         "Cl",
+                                         "Cm",
+                                         "Cn",
+                                         "cycles",
+                                         "residual_drop_orders",
+                                         "converged"};
+  for (const flow::PointBreakdownField& b : flow::kPointBreakdownFields) known.push_back(b.name);
+  const Members m(j, at, known);
   p.item = m.integer("item");
   p.sweep = m.text("sweep");
   if (p.sweep != "up" && p.sweep != "down")
@@ -681,8 +707,10 @@ void from_json(const json& j, DatabasePointRow& p, const std::string& at) {
   const json& converged = m.any("converged");
   if (!converged.is_boolean()) throw JsonFieldError(m.path("converged"), "must be true or false");
   p.converged = converged.get<bool>();
-  p.breakdown_port_x = m.optional_number("breakdown_port_x");
-  p.breakdown_starboard_x = m.optional_number("breakdown_starboard_x");
+  for (const flow::PointBreakdownField& b : flow::kPointBreakdownFields) {
+    flow::breakdown_field(p, b) =
+        flow::is_primary(b) ? m.optional_number(b.name) : m.newer_optional_number(b.name);
+  }
 }
 
 void from_json(const json& j, ProgressReport& p, const std::string& at) {

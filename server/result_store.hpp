@@ -59,8 +59,8 @@ struct DatabasePointRow {
   int cycles = 0;
   double residual_drop_orders = 0.0;
   bool converged = false;
-  std::optional<double> breakdown_port_x;
-  std::optional<double> breakdown_starboard_x;
+  flow::BreakdownCriteria breakdown_port;  // stored as flow::kPointBreakdownFields names them
+  flow::BreakdownCriteria breakdown_starboard;
 
   bool operator==(const DatabasePointRow&) const = default;
 };
@@ -155,7 +155,8 @@ nlohmann::json to_json(const ProgressReport& p);
 // The inverses, for what travels over the REST API: from_json(to_json(x)) == x bit for bit
 // (nlohmann writes doubles in the shortest form that reads back exactly). Strict: every member
 // there with its type, null only where to_json writes null for "none", no member unknown (a
-// misspelt or newer one would be dropped without a word); a report may leave out its points.
+// misspelt or newer one would be dropped without a word); a report may leave out its points,
+// and a point the breakdown criteria other than the primary one (an older worker's).
 // Throws JsonFieldError with the path below `at`.
 void from_json(const nlohmann::json& j, CheckpointRow& c, const std::string& at = "");
 void from_json(const nlohmann::json& j, OutcomeRow& o, const std::string& at = "");

@@ -49,6 +49,7 @@ add_library(rollsim_io
   io/aero_database_hdf5.cpp
   io/atomic_file.cpp
   io/checkpoint.cpp
+  io/database_points_csv.cpp
   io/flow_vts.cpp
   io/grid_hdf5.cpp
   io/hdf5_file.cpp

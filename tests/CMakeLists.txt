@@ -9,6 +9,7 @@ add_executable(rollsim_solver_tests
   solver/c_o_grid_test.cpp
   solver/checkpoint_test.cpp
   solver/convergence_pace_test.cpp
+  solver/database_points_csv_test.cpp
   solver/deformation_test.cpp
   solver/dual_time_test.cpp
   solver/dynamics_test.cpp
@@ -83,6 +84,9 @@ include(server/study_tests.cmake)
 # The study database: queue, leases, fencing, results (each test on its own SQLite file).
 add_executable(rollsim_store_tests server/store_test.cpp)
 target_link_libraries(rollsim_store_tests PRIVATE rollsim_store GTest::gtest_main rollsim_warnings)
+# The migrations as files, to make a database of an older schema version.
+target_compile_definitions(rollsim_store_tests
+  PRIVATE ROLLSIM_MIGRATIONS_DIR="${PROJECT_SOURCE_DIR}/schema/migrations")
 gtest_discover_tests(rollsim_store_tests
   TEST_PREFIX "store."
   EXTRA_ARGS --gtest_shuffle

@@ -24,6 +24,7 @@
 #include "flow/aero_database.hpp"
 #include "io/aero_database_hdf5.hpp"
 #include "io/atomic_file.hpp"
+#include "io/database_points_csv.hpp"
 
 namespace rollsim::app {
 namespace {
@@ -88,30 +89,8 @@ std::string number(double value) {
   return {text, std::to_chars(text, text + sizeof text, value).ptr};
 }
 
-std::string optional_number(const std::optional<double>& x) { return x ? number(*x) : ""; }
-
 nlohmann::json optional_json(const std::optional<double>& x) {
   return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
-}
-
-// Shortest round-trip numbers; an empty field: no breakdown over the wing.
-void write_points_csv(const std::string& path, const std::vector<flow::DatabasePoint>& points) {
-  io::write_atomically(path, [&](const std::string& tmp) {
-    std::ofstream csv(tmp);
-    csv << "sweep,delta_deg,phi_deg,CL,CD,CY,Cl,Cm,Cn,cycles,residual_drop_orders,converged,"
-           "breakdown_port_x,breakdown_starboard_x\n";
-    for (const flow::DatabasePoint& p : points) {
-      const flow::ForceCoefficients& f = p.forces;
-      csv << (p.up ? "up" : "down") << ',' << number(p.delta_deg) << ',' << number(p.phi_deg) << ','
-          << number(f.CL) << ',' << number(f.CD) << ',' << number(f.CY) << ',' << number(f.Cl())
-          << ',' << number(f.Cm()) << ',' << number(f.Cn()) << ',' << p.cycles << ','
-          << number(p.residual_drop_orders) << ',' << (p.converged ? 1 : 0) << ','
-          << optional_number(p.breakdown_port_x) << ',' << optional_number(p.breakdown_starboard_x)
-          << '\n';
-    }
-    csv.flush();
-    if (!csv) throw std::runtime_error(path + ": cannot write");
-  });
 }
 
 void write_text(const std::string& path, const std::string& text) {
@@ -151,8 +130,8 @@ void print_point(const flow::DatabaseBuilder& b, double wall_s, double left_s) {
       p.cycles,
       p.residual_drop_orders,
       p.converged ? "" : " (not converged)",
-      breakdown_text(p.breakdown_port_x).c_str(),
-      breakdown_text(p.breakdown_starboard_x).c_str(),
+      breakdown_text(p.breakdown_port.reversed_flow_x).c_str(),
+      breakdown_text(p.breakdown_starboard.reversed_flow_x).c_str(),
       wall_s,
       left_s);
 }
@@ -262,7 +241,7 @@ int run_database(const DatabaseOptions& o) {
   const flow::AeroDatabase db = builder.result();
   const dynamics::AeroTable table = flow::table_of(db);
   io::write_aero_database(o.out + "/database.h5", db, meta.case_json);
-  write_points_csv(o.out + "/points.csv", db.points);
+  io::write_database_points_csv(o.out + "/points.csv", db.points);
   write_text(o.out + "/table.json", to_json(table).dump(2));
 
   // What the table says, before anyone flies it: where the sweeps differ, and where the wing

@@ -60,11 +60,10 @@ nlohmann::json optional_x(const std::optional<double>& x) {
   return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
 }
 
-nlohmann::json breakdown_json(const flow::SideBreakdown& side) {
-  return {{"reversed_flow_x", optional_x(side.reversed_flow_x)},
-          {"deceleration_x", optional_x(side.deceleration_x)},
-          {"total_pressure_x", optional_x(side.total_pressure_x)},
-          {"helicity_x", optional_x(side.helicity_x)}};
+nlohmann::json breakdown_json(const flow::BreakdownCriteria& x) {
+  nlohmann::json j;
+  for (const flow::BreakdownCriterion& c : flow::kBreakdownCriteria) j[c.name] = optional_x(x.*c.x);
+  return j;
 }
 
 // The core line of one side, station by station, for scripts/plot_core.py.
@@ -166,9 +165,11 @@ int run_steady(const SteadyOptions& o) {
       {"CL_starboard", f.starboard.CL},
       {"Cl_port", f.port.Cl},
       {"Cl_starboard", f.starboard.Cl},
-      {"breakdown_port_x", optional_x(b.port.reversed_flow_x)},
-      {"breakdown_starboard_x", optional_x(b.starboard.reversed_flow_x)},
-      {"breakdown", {{"port", breakdown_json(b.port)}, {"starboard", breakdown_json(b.starboard)}}},
+      {"breakdown_port_x", optional_x(b.port.criteria.reversed_flow_x)},
+      {"breakdown_starboard_x", optional_x(b.starboard.criteria.reversed_flow_x)},
+      {"breakdown",
+       {{"port", breakdown_json(b.port.criteria)},
+        {"starboard", breakdown_json(b.starboard.criteria)}}},
       {"cycles", out.cycles},
       {"converged", out.converged},
       {"residual_drop_orders", out.residual_drop_orders},

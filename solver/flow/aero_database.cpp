@@ -276,8 +276,8 @@ void DatabaseBuilder::solve_point(const PointKey& key, const ProgressLines& prog
                            out.cycles,
                            out.residual_drop_orders,
                            out.converged,
-                           b.port.reversed_flow_x,
-                           b.starboard.reversed_flow_x});
+                           b.port.criteria,
+                           b.starboard.criteria});
   // The down sweep's end: the next deflection's up sweep starts from the free stream.
   const bool deflection_done = !key.up && key.phi_deg == phi_deg_.front();
   state_.restart = deflection_done ? Array3<Cons>{} : solver.state();

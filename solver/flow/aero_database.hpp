@@ -30,6 +30,7 @@
 #include "core/state.hpp"
 #include "dynamics/aero_table.hpp"
 #include "dynamics/equilibrium.hpp"
+#include "flow/breakdown.hpp"
 #include "flow/forces.hpp"
 
 namespace rollsim::flow {
@@ -42,9 +43,40 @@ struct DatabasePoint {
   int cycles = 0;
   double residual_drop_orders = 0.0;
   bool converged = false;
-  std::optional<double> breakdown_port_x;  // x / c_r, none over the wing
-  std::optional<double> breakdown_starboard_x;
+  // By each criterion; the primary one, reversed_flow_x, is the point's breakdown position.
+  BreakdownCriteria breakdown_port;
+  BreakdownCriteria breakdown_starboard;
 };
+
+// A point's breakdown positions by the names that database.h5, the service's database_points
+// table and its JSON give them: breakdown_<side>_x for the primary criterion (the name from when
+// points kept only that one), breakdown_<side>_<criterion> for the others.
+struct PointBreakdownField {
+  const char* name;
+  bool starboard;  // else port
+  std::optional<double> BreakdownCriteria::*x;
+};
+inline constexpr PointBreakdownField kPointBreakdownFields[] = {
+    {"breakdown_port_x", false, &BreakdownCriteria::reversed_flow_x},
+    {"breakdown_starboard_x", true, &BreakdownCriteria::reversed_flow_x},
+    {"breakdown_port_deceleration_x", false, &BreakdownCriteria::deceleration_x},
+    {"breakdown_port_total_pressure_x", false, &BreakdownCriteria::total_pressure_x},
+    {"breakdown_port_helicity_x", false, &BreakdownCriteria::helicity_x},
+    {"breakdown_starboard_deceleration_x", true, &BreakdownCriteria::deceleration_x},
+    {"breakdown_starboard_total_pressure_x", true, &BreakdownCriteria::total_pressure_x},
+    {"breakdown_starboard_helicity_x", true, &BreakdownCriteria::helicity_x}};
+
+// Files and uploads from before points kept the four criteria have the primary fields only.
+constexpr bool is_primary(const PointBreakdownField& f) {
+  return f.x == &BreakdownCriteria::reversed_flow_x;
+}
+
+// The field `f` of a point, or of any record with the same two members (the service's row).
+template <class Point>
+auto& breakdown_field(Point& p, const PointBreakdownField& f) {
+  auto& side = f.starboard ? p.breakdown_starboard : p.breakdown_port;
+  return side.*f.x;
+}
 
 struct RollDamping {
   // C_l = cl0 + cl_phi phi + clp p over the forced oscillation (phi [rad], p [rad per unit tau])

@@ -183,10 +183,11 @@ SideBreakdown side_breakdown(const grid::Block& b,
     const double norms = velocity[m].norm() * vorticity[m].norm();
     c.helicity = norms > 0.0 ? std::abs(velocity[m].dot(vorticity[m])) / norms : 0.0;
   }
-  side.reversed_flow_x = first_fall(side.core, &CoreSample::axial_velocity, 0.0, true, false);
-  side.deceleration_x = first_fall(side.core, &CoreSample::axial_velocity, 1.0, false, true);
-  side.total_pressure_x = loss_jump_x(side.core, s.loss_jump, s.cone_growth);
-  side.helicity_x = first_fall(side.core, &CoreSample::helicity, s.helicity_limit, false, true);
+  BreakdownCriteria& x = side.criteria;
+  x.reversed_flow_x = first_fall(side.core, &CoreSample::axial_velocity, 0.0, true, false);
+  x.deceleration_x = first_fall(side.core, &CoreSample::axial_velocity, 1.0, false, true);
+  x.total_pressure_x = loss_jump_x(side.core, s.loss_jump, s.cone_growth);
+  x.helicity_x = first_fall(side.core, &CoreSample::helicity, s.helicity_limit, false, true);
   return side;
 }
 

@@ -51,12 +51,30 @@ struct CoreSample {
   double radius = 0.0;               // core radius [c_r]
 };
 
-struct SideBreakdown {
+// Where one side's vortex breaks down by each criterion (x / c_r; none: not met over the wing).
+struct BreakdownCriteria {
   std::optional<double> reversed_flow_x;   // (a), the primary criterion
   std::optional<double> deceleration_x;    // (b)
   std::optional<double> total_pressure_x;  // (c)
   std::optional<double> helicity_x;        // (d)
-  std::vector<CoreSample> core;            // the stations with a core, upstream to downstream
+
+  bool operator==(const BreakdownCriteria&) const = default;
+};
+
+// The criteria by name, in the order above: the one list that the outputs naming them follow.
+struct BreakdownCriterion {
+  const char* name;
+  std::optional<double> BreakdownCriteria::*x;
+};
+inline constexpr BreakdownCriterion kBreakdownCriteria[] = {
+    {"reversed_flow_x", &BreakdownCriteria::reversed_flow_x},
+    {"deceleration_x", &BreakdownCriteria::deceleration_x},
+    {"total_pressure_x", &BreakdownCriteria::total_pressure_x},
+    {"helicity_x", &BreakdownCriteria::helicity_x}};
+
+struct SideBreakdown {
+  BreakdownCriteria criteria;
+  std::vector<CoreSample> core;  // the stations with a core, upstream to downstream
 };
 
 struct VortexBreakdown {

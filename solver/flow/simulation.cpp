@@ -317,8 +317,8 @@ StepRecord Simulation::record_of(const ForceCoefficients& f, const GridPose& pos
   r.CL = f.CL;
   r.CD = f.CD;
   r.Cn = f.Cn();
-  r.breakdown_port_x = b.port.reversed_flow_x;
-  r.breakdown_starboard_x = b.starboard.reversed_flow_x;
+  r.breakdown_port_x = b.port.criteria.reversed_flow_x;
+  r.breakdown_starboard_x = b.starboard.criteria.reversed_flow_x;
   return r;
 }
 

@@ -90,12 +90,6 @@ const RealColumn kRealColumns[] = {
     {"residual_drop_orders",
      [](const DatabasePoint& p) { return p.residual_drop_orders; },
      [](DatabasePoint& p, double v) { p.residual_drop_orders = v; }},
-    {"breakdown_port_x",
-     [](const DatabasePoint& p) { return or_none(p.breakdown_port_x); },
-     [](DatabasePoint& p, double v) { p.breakdown_port_x = unless_none(v); }},
-    {"breakdown_starboard_x",
-     [](const DatabasePoint& p) { return or_none(p.breakdown_starboard_x); },
-     [](DatabasePoint& p, double v) { p.breakdown_starboard_x = unless_none(v); }},
 };
 
 const IntegerColumn kIntegerColumns[] = {
@@ -125,6 +119,11 @@ void write_points(Hdf5File& f, const std::vector<DatabasePoint>& points) {
     std::vector<long> values;
     for (const DatabasePoint& p : points) values.push_back(c.get(p));
     f.write_dataset(std::string("/points/") + c.name, shape, values.data());
+  }
+  for (const flow::PointBreakdownField& b : flow::kPointBreakdownFields) {
+    std::vector<double> values;
+    for (const DatabasePoint& p : points) values.push_back(or_none(flow::breakdown_field(p, b)));
+    f.write_dataset(std::string("/points/") + b.name, shape, values.data());
   }
 }
 
@@ -163,6 +162,16 @@ std::vector<DatabasePoint> read_points(const Hdf5File& f) {
                                  std::to_string(c.max) + "]");
       }
       c.set(points[i], values[i]);
+    }
+  }
+  for (const flow::PointBreakdownField& b : flow::kPointBreakdownFields) {
+    const std::string name = std::string("/points/") + b.name;
+    if (!flow::is_primary(b) && !f.has_object(name)) continue;  // none, as in older files
+    std::vector<hsize_t> shape;
+    const std::vector<double> values = f.read_dataset(name, shape);
+    require_length(name, shape);
+    for (std::size_t i = 0; i < n; ++i) {
+      flow::breakdown_field(points[i], b) = unless_none(values[i]);
     }
   }
   return points;

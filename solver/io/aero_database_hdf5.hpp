@@ -11,8 +11,11 @@
 //   /points/<field>                  1-D, one element per point in the order computed: phi_deg,
 //     delta_deg, up (int64, 1: the up sweep), CL, CD, CY (wind axes), CX, CY_body, CZ (body
 //     axes), Cl, Cm, Cn, CL_port, Cl_port, CL_starboard, Cl_starboard, cycles (int64),
-//     residual_drop_orders, converged (int64), breakdown_port_x, breakdown_starboard_x (NaN:
-//     none over the wing)
+//     residual_drop_orders, converged (int64), then x / c_r of vortex breakdown (NaN: none over
+//     the wing) by the primary criterion, breakdown_port_x and breakdown_starboard_x, and by the
+//     others, breakdown_<side>_deceleration_x, _total_pressure_x and _helicity_x
+//     (flow::kPointBreakdownFields). Files written before points kept the four criteria lack
+//     the latter six; they read as none.
 //   /table/phi_deg, /table/up/cl, /table/up/cl_delta, /table/down/cl, /table/down/cl_delta, and
 //     /table@clp: the level-2 table (flow::table_of; cl_delta per rad)
 // The damping figures, attributes of /: damping (int64, 1 if identified), then clp, cl0,

@@ -64,6 +64,16 @@ with h5py.File(out + "/database.h5", "r") as f:
         assert list(f["table/" + sweep + "/cl"][...]) == table[sweep]["cl"], sweep
     assert np.all(np.isnan(p["breakdown_port_x"][...]) | (p["breakdown_port_x"][...] > 0))
     assert [float(r["Cl"]) for r in rows] == list(p["Cl"][...])
+    # Every criterion of both sides, in points.csv and database.h5 alike; the primary columns
+    # are the reversed-flow criterion.
+    for side in ("port", "starboard"):
+        assert [r["breakdown_%s_x" % side] for r in rows] == \
+            [r["%s_reversed_flow_x" % side] for r in rows], side
+        for c in ("deceleration_x", "total_pressure_x", "helicity_x"):
+            stored = p["breakdown_%s_%s" % (side, c)][...]
+            assert stored.shape == (12,), (side, c)
+            csv_x = np.array([float(r["%s_%s" % (side, c)] or "nan") for r in rows])
+            assert np.array_equal(csv_x, stored, equal_nan=True), (side, c)
 PY
 
 # 3. Resuming the finished build computes nothing and writes the same files; a second build

@@ -9,6 +9,7 @@ mid-run, the next resuming from the checkpoint it downloads and uploading the da
 
 Usage: service_models_test.py ROLLSIM_SERVER ROLLSIM_WORKER ROLLSIM SCRATCH_DIR [TEST ...]
 """
+import csv
 import hashlib
 import json
 import os
@@ -63,6 +64,11 @@ def check_database(server, database, points):
         check(abs(a + b) <= 0.02 * abs(a) + 1e-4, f"C_l({phi}) {a} vs -C_l({-phi}) {b}")
     check(cl[("up", 0, 10)] < 0 < cl[("up", 0, -10)], "rolled, the wing is pushed back")
     check(table["up"]["cl"] == [cl[("up", 0, p)] for p in (-10, 0, 10)], "table = points at 0")
+    # Each point keeps the four breakdown criteria per side (null: not met over the wing).
+    keys = {f"breakdown_{side}_{c}" for side in ("port", "starboard")
+            for c in ("x", "deceleration_x", "total_pressure_x", "helicity_x")}
+    check(all(keys <= p.keys() for p in points), f"the breakdown criteria of {points[0]}")
+    check(database["points"] == points, "the database's points are the run's")
     with open(database["path"], "rb") as f:
         check(hashlib.sha256(f.read()).hexdigest() == database["sha256"], "database file SHA")
     equilibria = server.get(f"/api/databases/{database['id']}/equilibria?delta_deg=0")
@@ -152,6 +158,15 @@ def test_database_remote(home):
         with open(os.path.join(reference, "out", "table.json")) as f:
             check(json.load(f) == database["table"],
                   "the resumed database's table is not that of an unstopped build")
+        # The points' breakdown criteria, through the checkpoint and the uploads, too.
+        with open(os.path.join(reference, "out", "points.csv")) as f:
+            rows = list(csv.DictReader(f))
+        for side in ("port", "starboard"):
+            for c in ("reversed_flow_x", "deceleration_x", "total_pressure_x", "helicity_x"):
+                key = f"breakdown_{side}_x" if c == "reversed_flow_x" else f"breakdown_{side}_{c}"
+                expected = [float(r[f"{side}_{c}"]) if r[f"{side}_{c}"] else None for r in rows]
+                check([p[key] for p in points] == expected,
+                      f"{key} of the resumed build is not that of an unstopped build")
     finally:
         for w in workers:
             if w.poll() is None:

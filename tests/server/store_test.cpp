@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
 // The study database's semantics (service.md): migrations, submission and idempotency, the
 // claim order, leases and their fencing, expiry spending attempts up to dead, release without
-// spending one, the users' actions, and history rows with checkpoint registrations, stored
-// exactly and discarded beyond a resumed checkpoint.
+// spending one, the users' actions, history rows with checkpoint registrations, stored
+// exactly and discarded beyond a resumed checkpoint, and database points with all their
+// breakdown criteria, also in a database migrated from before points kept them.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -77,9 +80,9 @@ flow::StepRecord row(int step) {
 TEST_F(Store, MigrationsAreRecordedAndApplyOnce) {
   Statement v(db_, "PRAGMA user_version");
   ASSERT_TRUE(v.step());
-  EXPECT_EQ(v.int64(0), 2);
+  EXPECT_EQ(v.int64(0), 3);
   v.reset();
-  EXPECT_EQ(migrate(db_), 2);  // a second start changes nothing
+  EXPECT_EQ(migrate(db_), 3);  // a second start changes nothing
   Statement strict(db_, "SELECT count(*) FROM pragma_table_list WHERE strict = 1");
   ASSERT_TRUE(strict.step());
   EXPECT_GE(strict.int64(0), 9) << "every table is STRICT";
@@ -328,6 +331,107 @@ TEST_F(Store, EveryChangeIsAnEventInOrder) {
   EXPECT_EQ(types, (std::vector<std::string>{"study.submitted", "run.started", "run.released"}));
   EXPECT_EQ(events_after(db_, 1, 100, study).size(), 2u);
   EXPECT_EQ(events_after(db_, 0, 100, std::nullopt, 2).size(), 0u);
+}
+
+// A point with every breakdown criterion set on one side or the other, and some none.
+DatabasePointRow point_with_criteria(int item) {
+  flow::DatabasePoint p;
+  p.phi_deg = 2.5 * item;
+  p.forces.moment = {-0.01 * item, 0.5, 1.0 / 3.0};
+  p.cycles = 100 + item;
+  p.breakdown_port = {0.5, 0.25 + item / 64.0, std::nullopt, std::sqrt(0.5)};
+  p.breakdown_starboard = {std::nullopt, 0.875, 0.375 + item / 64.0, 0.625};
+  return point_row(item, p);
+}
+
+TEST_F(Store, DatabasePointsKeepEveryBreakdownCriterionThroughTheStoreAndItsJson) {
+  submit_tiny();
+  JobQueue queue(db_, settings_);
+  ResultStore results(db_);
+  const Claim c = *queue.claim("w1");
+  ProgressReport report;
+  report.points = {point_with_criteria(1), point_with_criteria(2)};
+  // The worker's upload, as the server parses it.
+  ProgressReport uploaded;
+  from_json(json::parse(to_json(report).dump()), uploaded);
+  ASSERT_EQ(uploaded.points, report.points);
+  ASSERT_TRUE(results.report(c.lease, uploaded, 60.0));
+  const std::vector<DatabasePointRow> stored = results.database_points(c.lease.run_id);
+  EXPECT_EQ(stored, report.points);
+
+  const json j = to_json(stored[1]);
+  EXPECT_EQ(j.at("breakdown_port_x"), 0.5);
+  EXPECT_EQ(j.at("breakdown_port_deceleration_x"), 0.25 + 2 / 64.0);
+  EXPECT_TRUE(j.at("breakdown_port_total_pressure_x").is_null());
+  EXPECT_EQ(j.at("breakdown_port_helicity_x"), std::sqrt(0.5));
+  EXPECT_TRUE(j.at("breakdown_starboard_x").is_null());
+  EXPECT_EQ(j.at("breakdown_starboard_deceleration_x"), 0.875);
+  EXPECT_EQ(j.at("breakdown_starboard_total_pressure_x"), 0.375 + 2 / 64.0);
+  EXPECT_EQ(j.at("breakdown_starboard_helicity_x"), 0.625);
+
+  // An older worker sends the primary criterion only: the others are none.
+  json old = j;
+  for (const flow::PointBreakdownField& b : flow::kPointBreakdownFields) {
+    if (!flow::is_primary(b)) old.erase(b.name);
+  }
+  DatabasePointRow parsed;
+  from_json(old, parsed, "points[0]");
+  EXPECT_EQ(parsed.breakdown_port,
+            (flow::BreakdownCriteria{0.5, std::nullopt, std::nullopt, std::nullopt}));
+  EXPECT_EQ(parsed.breakdown_starboard, flow::BreakdownCriteria{});
+  EXPECT_EQ(parsed.Cl, stored[1].Cl);
+  // The primary one is no newer member: without it the point is refused.
+  old.erase("breakdown_starboard_x");
+  try {
+    from_json(old, parsed, "points[0]");
+    ADD_FAILURE() << "a point without breakdown_starboard_x was accepted";
+  } catch (const JsonFieldError& e) {
+    EXPECT_EQ(e.path(), "points[0].breakdown_starboard_x");
+  }
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_TRUE(in) << path;
+  return text.str();
+}
+
+// A study database made before points kept the four criteria, with a database run's point in
+// it: the migration keeps the point as it was, the criteria it did not store NULL.
+TEST_F(Store, MigratingFromVersionTwoKeepsThePointsWithTheNewCriteriaNull) {
+  Db old(scratch_.file("version2.sqlite"));
+  for (const char* file : {"0001_init.sql", "0002_databases.sql"}) {
+    old.exec(read_text(std::string(ROLLSIM_MIGRATIONS_DIR) + "/" + file));
+  }
+  old.exec("PRAGMA user_version = 2");
+  StudyStore(old).submit(tiny_study(), std::nullopt, 2);
+  old.exec(
+      "INSERT INTO database_points (run_id, item, sweep, delta_deg, phi_deg, CL_lift, CD, CY, "
+      "Cl_roll, Cm, Cn, cycles, residual_drop_orders, converged, breakdown_port_x, "
+      "breakdown_starboard_x) VALUES (1, 1, 'up', 0, -5, 0.75, 0.25, 0, 0.0625, 0.5, 0, 120, "
+      "5.5, 1, 0.625, NULL), (1, 2, 'up', 0, 5, 0.75, 0.25, 0, -0.0625, 0.5, 0, 130, 5.25, 1, "
+      "NULL, 0.875)");
+  EXPECT_EQ(migrate(old), 3);
+  const std::vector<DatabasePointRow> points = ResultStore(old).database_points(1);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0].Cl, 0.0625);
+  EXPECT_EQ(points[0].cycles, 120);
+  EXPECT_EQ(points[0].breakdown_port,
+            (flow::BreakdownCriteria{0.625, std::nullopt, std::nullopt, std::nullopt}));
+  EXPECT_EQ(points[0].breakdown_starboard, flow::BreakdownCriteria{});
+  EXPECT_EQ(points[1].phi_deg, 5.0);
+  EXPECT_EQ(points[1].breakdown_port, flow::BreakdownCriteria{});
+  EXPECT_EQ(points[1].breakdown_starboard,
+            (flow::BreakdownCriteria{0.875, std::nullopt, std::nullopt, std::nullopt}));
+  // New points keep all four.
+  JobQueue queue(old, settings_);
+  const Claim c = *queue.claim("w1");
+  ProgressReport report;
+  report.points = {point_with_criteria(3)};
+  ASSERT_TRUE(ResultStore(old).report(c.lease, report, 60.0));
+  EXPECT_EQ(ResultStore(old).database_points(c.lease.run_id).back(), report.points[0]);
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The aerodynamic database on the tiny grid: the sweeps are mirror images of each other, the
-// table reduces the points as its formula says, a resumed builder continues bit for bit, the
-// files read back exactly and refuse damage, and the forced oscillation identifies a damping
-// that the free decay confirms.
+// table reduces the points as its formula says, points keep every breakdown criterion, a
+// resumed builder continues bit for bit, the files read back exactly (older ones without the
+// criteria besides the primary one too) and refuse damage, and the forced oscillation
+// identifies a damping that the free decay confirms.
 #include "flow/aero_database.hpp"
 
 #include <gtest/gtest.h>
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "flow/steady.hpp"
 #include "io/aero_database_hdf5.hpp"
 #include "io/checkpoint.hpp"
 #include "io/hdf5_file.hpp"
@@ -66,12 +68,12 @@ std::vector<std::uint64_t> point_bits(const DatabasePoint& p) {
                                   bits(f.starboard.Cl),
                                   static_cast<std::uint64_t>(p.cycles),
                                   bits(p.residual_drop_orders),
-                                  p.converged,
-                                  p.breakdown_port_x.has_value(),
-                                  bits(p.breakdown_port_x.value_or(0.0)),
-                                  p.breakdown_starboard_x.has_value(),
-                                  bits(p.breakdown_starboard_x.value_or(0.0))};
+                                  p.converged};
   for (int n = 0; n < 3; ++n) b.insert(b.end(), {bits(f.body_force[n]), bits(f.moment[n])});
+  for (const PointBreakdownField& field : kPointBreakdownFields) {
+    const std::optional<double>& x = breakdown_field(p, field);
+    b.insert(b.end(), {x.has_value(), bits(x.value_or(0.0))});
+  }
   return b;
 }
 
@@ -221,6 +223,33 @@ TEST(AeroDatabase, ResumedBuilderContinuesBitForBit) {
   EXPECT_THROW(second.next(), std::logic_error);
 }
 
+// A point keeps each criterion of the breakdown in its own solution, side by side. The tiny grid
+// resolves no breakdown by any criterion; the medium one, rolled 20 deg, has the core of one
+// side decelerate over the wing and the other not, so a lost criterion or a swap would show.
+TEST(AeroDatabase, PointsKeepEveryBreakdownCriterionOfTheirSolution) {
+  CaseSpec spec = tiny_database_case();
+  spec.grid.preset = "medium";
+  spec.steady.max_cycles = 50;  // the deceleration shows after about 40
+  spec.database.phi_min_deg = -20.0;
+  spec.database.phi_max_deg = 20.0;
+  spec.database.phi_step_deg = 40.0;
+  spec.database.delta_deg = {0.0};
+  DatabaseBuilder b(spec);
+  b.next();
+  const DatabasePoint& p = b.state().points.back();
+  ASSERT_EQ(p.phi_deg, -20.0);
+  CaseSpec at_point = spec;
+  at_point.steady.phi_deg = p.phi_deg;
+  at_point.steady.delta_deg = p.delta_deg;
+  SteadySolver solver(at_point);
+  solver.set_state(b.state().restart);
+  const VortexBreakdown expected = solver.breakdown();
+  EXPECT_EQ(p.breakdown_port, expected.port.criteria);
+  EXPECT_EQ(p.breakdown_starboard, expected.starboard.criteria);
+  EXPECT_TRUE(expected.port.criteria.deceleration_x || expected.starboard.criteria.deceleration_x);
+  EXPECT_NE(expected.port.criteria, expected.starboard.criteria);
+}
+
 TEST(AeroDatabase, ResumeRefusesAStateOfAnotherCase) {
   const CaseSpec spec = resume_case();
   DatabaseBuilder::State state;
@@ -281,8 +310,10 @@ DatabaseBuilder::State synthetic_state(std::uint64_t seed) {
     p.cycles = static_cast<int>(rng() % 100000);
     p.residual_drop_orders = r();
     p.converged = n % 3 == 0;
-    if (n % 2 == 0) p.breakdown_port_x = r();
-    if (n % 3 != 1) p.breakdown_starboard_x = r();
+    // Each field present in some points and absent in others, each field in other points.
+    for (std::size_t k = 0; k < std::size(kPointBreakdownFields); ++k) {
+      if ((n + k) % 3 != 0) breakdown_field(p, kPointBreakdownFields[k]) = r();
+    }
     s.points.push_back(p);
   }
   s.restart = Array3<Cons>(9, 16, 6, Cons());
@@ -337,7 +368,8 @@ TEST(AeroDatabaseFiles, DatabaseReadsBackExactlyWithItsTableAndRefusesDamage) {
   const ScratchDirectory dir;
   const std::string path = dir.file("database.h5");
   AeroDatabase db = synthetic_database();
-  db.points[4].breakdown_port_x = 0.625;
+  db.points[4].breakdown_port = {0.625, 0.5, std::nullopt, 0.75};
+  db.points[5].breakdown_starboard = {std::nullopt, 0.25, 0.375, std::nullopt};
   db.damping->free_decay_fit = dynamics::DampedFit{};
   db.damping->clp_free_decay = -0.087;
   io::write_aero_database(path, db, "{\"case\": 1}");
@@ -360,6 +392,11 @@ TEST(AeroDatabaseFiles, DatabaseReadsBackExactlyWithItsTableAndRefusesDamage) {
   EXPECT_EQ(h.read_double_attribute("/table", "clp"), t.clp);
   EXPECT_EQ(h.read_string_attribute("/", "kind"), "aero-database");
   EXPECT_TRUE(std::isnan(h.read_dataset("/points/breakdown_port_x", shape)[0]));
+  EXPECT_EQ(h.read_dataset("/points/breakdown_port_x", shape)[4], 0.625);
+  EXPECT_EQ(h.read_dataset("/points/breakdown_port_deceleration_x", shape)[4], 0.5);
+  EXPECT_TRUE(std::isnan(h.read_dataset("/points/breakdown_port_total_pressure_x", shape)[4]));
+  EXPECT_EQ(h.read_dataset("/points/breakdown_port_helicity_x", shape)[4], 0.75);
+  EXPECT_EQ(h.read_dataset("/points/breakdown_starboard_total_pressure_x", shape)[5], 0.375);
 
   AeroDatabase incomplete = db;
   incomplete.damping.reset();
@@ -372,6 +409,61 @@ TEST(AeroDatabaseFiles, DatabaseReadsBackExactlyWithItsTableAndRefusesDamage) {
 
   corrupt_dataset(path, "/points/Cl");
   expect_runtime_error_naming([&] { io::read_aero_database(path); }, path, "/points/Cl");
+}
+
+// What a file from before points kept the four criteria holds: the primary ones only.
+void remove_secondary_criteria(const std::string& path) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0) << path;
+  for (const PointBreakdownField& field : kPointBreakdownFields) {
+    if (is_primary(field)) continue;
+    const std::string name = std::string("/points/") + field.name;
+    EXPECT_GE(H5Ldelete(file, name.c_str(), H5P_DEFAULT), 0) << name;
+  }
+  H5Fclose(file);
+}
+
+// Only the primary criterion, as the file had it; the others none.
+std::vector<DatabasePoint> with_primary_criteria_only(std::vector<DatabasePoint> points) {
+  for (DatabasePoint& p : points) {
+    for (const PointBreakdownField& field : kPointBreakdownFields) {
+      if (!is_primary(field)) breakdown_field(p, field).reset();
+    }
+  }
+  return points;
+}
+
+TEST(AeroDatabaseFiles, FilesWrittenBeforeTheFourCriteriaReadWithTheOthersNone) {
+  const ScratchDirectory dir;
+  AeroDatabase db = synthetic_database();
+  db.points[1].breakdown_port = {0.5, 0.25, 0.375, 0.625};
+  db.points[2].breakdown_starboard = {0.75, 0.5, std::nullopt, 0.875};
+  const std::string database = dir.file("database.h5");
+  io::write_aero_database(database, db, "{}");
+  remove_secondary_criteria(database);
+  const std::vector<DatabasePoint> read = io::read_aero_database(database).database.points;
+  ASSERT_EQ(read.size(), db.points.size());
+  EXPECT_EQ(read[1].breakdown_port,
+            (BreakdownCriteria{0.5, std::nullopt, std::nullopt, std::nullopt}));
+  EXPECT_EQ(read[2].breakdown_starboard,
+            (BreakdownCriteria{0.75, std::nullopt, std::nullopt, std::nullopt}));
+  expect_same_points(read, with_primary_criteria_only(db.points));
+
+  const std::string checkpoint = dir.file("checkpoint.h5");
+  const DatabaseBuilder::State state = synthetic_state(11);
+  io::write_database_checkpoint(checkpoint, {}, state);
+  remove_secondary_criteria(checkpoint);
+  expect_same_points(io::read_database_checkpoint(checkpoint).state.points,
+                     with_primary_criteria_only(state.points));
+
+  // The primary criterion is no newer field: a file without it is damaged.
+  io::write_aero_database(database, db, "{}");
+  const hid_t file = H5Fopen(database.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  EXPECT_GE(H5Ldelete(file, "/points/breakdown_starboard_x", H5P_DEFAULT), 0);
+  H5Fclose(file);
+  expect_runtime_error_naming(
+      [&] { io::read_aero_database(database); }, database, "/points/breakdown_starboard_x");
 }
 
 // The damping item alone: a state whose steady points are done (their values play no part).

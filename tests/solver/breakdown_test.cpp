@@ -147,11 +147,13 @@ TEST(Breakdown, EachCriterionFindsItsPositionOnAManufacturedVortexWithinOneCell)
                                                                        {&b.starboard, &starboard}};
   for (const auto& [found, field] : checks) {
     ASSERT_GT(found->core.size(), 30u);
-    expect_within_a_cell(*found, found->reversed_flow_x, field->reversal_x, "reversed flow");
     expect_within_a_cell(
-        *found, found->deceleration_x, field->x_at_core_velocity(1.0), "deceleration");
-    expect_within_a_cell(*found, found->total_pressure_x, field->jump_x, "total pressure");
-    expect_within_a_cell(*found, found->helicity_x, helicity_x(*field, L.free_stream), "helicity");
+        *found, found->criteria.reversed_flow_x, field->reversal_x, "reversed flow");
+    expect_within_a_cell(
+        *found, found->criteria.deceleration_x, field->x_at_core_velocity(1.0), "deceleration");
+    expect_within_a_cell(*found, found->criteria.total_pressure_x, field->jump_x, "total pressure");
+    expect_within_a_cell(
+        *found, found->criteria.helicity_x, helicity_x(*field, L.free_stream), "helicity");
     // The core line follows the axis: its centres lie within a third of the core radius (about
     // half a cell: the j and k lines are skewed to the core), and its
     // direction, a chord of two stations, within what that scatter allows.
@@ -177,11 +179,11 @@ TEST(Breakdown, MirroringTheFieldMirrorsTheResult) {
       EXPECT_NEAR(*x, *y, 1e-9);
     }
   };
-  ASSERT_TRUE(a.port.reversed_flow_x.has_value());
-  same(a.port.reversed_flow_x, m.starboard.reversed_flow_x);
-  same(a.port.deceleration_x, m.starboard.deceleration_x);
-  same(a.port.total_pressure_x, m.starboard.total_pressure_x);
-  same(a.port.helicity_x, m.starboard.helicity_x);
+  ASSERT_TRUE(a.port.criteria.reversed_flow_x.has_value());
+  same(a.port.criteria.reversed_flow_x, m.starboard.criteria.reversed_flow_x);
+  same(a.port.criteria.deceleration_x, m.starboard.criteria.deceleration_x);
+  same(a.port.criteria.total_pressure_x, m.starboard.criteria.total_pressure_x);
+  same(a.port.criteria.helicity_x, m.starboard.criteria.helicity_x);
   ASSERT_EQ(a.port.core.size(), m.starboard.core.size());
   for (std::size_t n = 0; n < a.port.core.size(); ++n) {
     const CoreSample& p = a.port.core[n];
@@ -198,24 +200,18 @@ TEST(Breakdown, AnIntactVortexHasNoBreakdownAndAUniformStreamNoCore) {
   const VortexBreakdown a = detect(lay_field(intact));
   for (const SideBreakdown* s : {&a.port, &a.starboard}) {
     EXPECT_GT(s->core.size(), 30u);
-    EXPECT_FALSE(s->reversed_flow_x.has_value());
-    EXPECT_FALSE(s->deceleration_x.has_value());
-    EXPECT_FALSE(s->total_pressure_x.has_value());
-    EXPECT_FALSE(s->helicity_x.has_value());
+    EXPECT_EQ(s->criteria, BreakdownCriteria{}) << "no criterion is met";
   }
   // A loss that jumps in a core that does not grow is not breakdown by (c).
   const SideVortex tight[2] = {{-1.0, 5.0, 0.6, 0.0}, {+1.0, 5.0, 0.6, 0.0}};
   const VortexBreakdown t = detect(lay_field(tight));
-  EXPECT_FALSE(t.port.total_pressure_x.has_value());
-  EXPECT_FALSE(t.starboard.total_pressure_x.has_value());
+  EXPECT_FALSE(t.port.criteria.total_pressure_x.has_value());
+  EXPECT_FALSE(t.starboard.criteria.total_pressure_x.has_value());
   const SideVortex none[2] = {{-1.0, 0.0, 2.0}, {+1.0, 0.0, 2.0}};
   const VortexBreakdown u = detect(lay_field(none));
   for (const SideBreakdown* s : {&u.port, &u.starboard}) {
     EXPECT_TRUE(s->core.empty());
-    EXPECT_FALSE(s->reversed_flow_x.has_value());
-    EXPECT_FALSE(s->deceleration_x.has_value());
-    EXPECT_FALSE(s->total_pressure_x.has_value());
-    EXPECT_FALSE(s->helicity_x.has_value());
+    EXPECT_EQ(s->criteria, BreakdownCriteria{}) << "no criterion is met";
   }
 }
 

@@ -15,7 +15,6 @@
 #include <iterator>
 #include <limits>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -31,6 +30,7 @@ using flow::StepRecord;
 using testing::corrupt_dataset;
 using testing::expect_runtime_error_naming;
 using testing::ScratchDirectory;
+using testing::split_csv_row;
 
 // Any finite double, every exponent and sign (subnormals and -0 too): exactness is bit for bit.
 double random_double(std::mt19937_64& rng) {
@@ -470,14 +470,6 @@ TEST(HistoryCsv, NoBreakdownIsAnEmptyField) {
   EXPECT_EQ(history_csv_row(r), "0.5,-12.25,0.125,-0.0625,10,0.75,0.25,0.001,37,1e-07,,");
 }
 
-std::vector<std::string> split(const std::string& row) {
-  std::vector<std::string> fields;
-  std::stringstream is(row);
-  for (std::string field; std::getline(is, field, ',');) fields.push_back(field);
-  if (!row.empty() && row.back() == ',') fields.emplace_back();
-  return fields;
-}
-
 std::uint64_t parsed_bits(const std::string& text) {
   char* end = nullptr;
   const double value = std::strtod(text.c_str(), &end);
@@ -499,7 +491,7 @@ TEST(HistoryCsv, NumbersReadBackBitForBit) {
     if (n < static_cast<int>(special.size())) r.tau = special[n];
     const std::vector<double> expected = {
         r.tau, r.phi_deg, r.dphi_dtau, r.Cl, r.delta_deg, r.CL, r.CD, r.Cn};
-    const std::vector<std::string> fields = split(history_csv_row(r));
+    const std::vector<std::string> fields = split_csv_row(history_csv_row(r));
     ASSERT_EQ(fields.size(), 12u) << history_csv_row(r);
     for (std::size_t f = 0; f < expected.size(); ++f) {
       EXPECT_EQ(parsed_bits(fields[f]), std::bit_cast<std::uint64_t>(expected[f])) << fields[f];

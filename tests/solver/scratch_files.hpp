@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // What the file-format tests share: a scratch directory, damage done to a file on purpose, where
-// a dataset's bytes lie in an HDF5 file, and the check that an error names the file.
+// a dataset's bytes lie in an HDF5 file, the check that an error names the file, and the fields
+// of a CSV row.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -65,6 +67,15 @@ void expect_runtime_error_naming(Call call, const std::string& path, const std::
       EXPECT_NE(what.find(also), std::string::npos) << what;
     }
   }
+}
+
+// The fields of a CSV row without quoting; a trailing comma ends an empty last field.
+inline std::vector<std::string> split_csv_row(const std::string& row) {
+  std::vector<std::string> fields;
+  std::stringstream is(row);
+  for (std::string field; std::getline(is, field, ',');) fields.push_back(field);
+  if (!row.empty() && row.back() == ',') fields.emplace_back();
+  return fields;
 }
 
 // The file address and size of the single chunk of a dataset, from HDF5 itself.
