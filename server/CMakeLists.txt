@@ -31,6 +31,7 @@ target_link_libraries(rollsim_store PUBLIC rollsim_study rollsim_io SQLite::SQLi
 
 add_executable(rollsim-server
   main.cpp
+  http_guard.cpp
   routes.cpp
   server_options.cpp
   surface_snapshots.cpp

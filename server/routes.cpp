@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -21,6 +22,7 @@
 #include "database_store.hpp"
 #include "db.hpp"
 #include "events.hpp"
+#include "http_guard.hpp"
 #include "http_service.hpp"
 #include "io/aero_database_hdf5.hpp"
 #include "io/atomic_file.hpp"
@@ -63,12 +65,18 @@ std::string pattern_of(const std::string& path) {
   return std::regex_replace(path, std::regex(R"(\{[a-z_]+\})"), R"((\d+))");
 }
 
-void send_json(httplib::Response& res, const json& body, int status = 200) {
-  res.status = status;
-  res.set_content(body.dump(), "application/json");
+// Serialising cannot throw: invalid UTF-8 (which the guard keeps out of requests) would be
+// replaced rather than end the request, or the process when it happens in the error handler.
+std::string dump_text(const json& body) {
+  return body.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
-void send_problem(httplib::Response& res, const ApiError& e) {
+void send_json(httplib::Response& res, const json& body, int status = 200) {
+  res.status = status;
+  res.set_content(dump_text(body), "application/json");
+}
+
+void send_problem(httplib::Response& res, const ApiError& e, std::int64_t request_id = 0) {
   json body = {
       {"type", "about:blank"}, {"title", e.title}, {"status", e.status}, {"detail", e.what()}};
   if (!e.problems.empty()) {
@@ -78,8 +86,9 @@ void send_problem(httplib::Response& res, const ApiError& e) {
     }
     body["errors"] = problems;
   }
+  if (request_id > 0) body["request_id"] = request_id;
   res.status = e.status;
-  res.set_content(body.dump(), "application/problem+json");
+  res.set_content(dump_text(body), "application/problem+json");
 }
 
 // The {id} of the path; one too large to be any row's is simply not found.
@@ -229,7 +238,7 @@ std::string history_csv(const std::vector<flow::StepRecord>& rows) {
 }
 
 std::string sse_frame(const Event& e) {
-  return "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + to_json(e).dump() +
+  return "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + dump_text(to_json(e)) +
          "\n\n";
 }
 
@@ -275,6 +284,7 @@ struct HttpService::Impl {
   httplib::Server http;
   std::vector<Route> routes;
   std::atomic<int> event_streams{0};
+  std::atomic<std::int64_t> internal_errors{0};  // numbers the 500s' request ids
   std::atomic<bool> stopping{false};
 };
 
@@ -608,7 +618,15 @@ void HttpService::Impl::add_routes() {
                using namespace std::chrono;
                const auto start = steady_clock::now();
                while (!stopping && steady_clock::now() - start < seconds(15)) {
-                 const std::vector<Event> events = events_after(*d, *last, 100, study_id, run_id);
+                 std::vector<Event> events;
+                 try {
+                   events = events_after(*d, *last, 100, study_id, run_id);
+                 } catch (const std::exception& e) {
+                   // Past the handler, where an exception would end the process: the stream
+                   // ends instead, and the client reconnects with Last-Event-ID.
+                   std::fprintf(stderr, "server: event stream ended: %s\n", e.what());
+                   return false;
+                 }
                  if (!events.empty()) {
                    std::string frames;
                    for (const Event& e : events) frames += sse_frame(e);
@@ -681,9 +699,12 @@ constexpr std::string_view kShaHeader = "X-Content-SHA256";
 
 // A worker route's body: a JSON object with no member but `known`.
 json body_object(const httplib::Request& req, std::initializer_list<std::string_view> known) {
-  json body = json::parse(req.body, nullptr, false);
-  if (body.is_discarded()) {
-    throw ApiError(400, "Invalid JSON", "the request body is not JSON", {{"", "not JSON"}});
+  json body;
+  try {
+    body = parse_json_text(req.body);
+  } catch (const std::exception& e) {
+    throw ApiError(
+        400, "Invalid JSON", std::string("the request body: ") + e.what(), {{"", "not JSON"}});
   }
   if (!body.is_object()) {
     throw ApiError(
@@ -1309,7 +1330,7 @@ void HttpService::Impl::register_routes() {
   for (const Route& route : routes) {
     const auto admit = [this, route](const httplib::Request& req, httplib::Response& res) {
       if (route.writes && !options.token.empty() &&
-          req.get_header_value("Authorization") != "Bearer " + options.token) {
+          !bearer_matches(req.get_header_value("Authorization"), options.token)) {
         res.set_header("WWW-Authenticate", "Bearer");
         throw ApiError(401, "Unauthorized", "this server requires a bearer token for writes");
       }
@@ -1366,18 +1387,66 @@ void HttpService::Impl::register_routes() {
                                    "a request body may have at most " +
                                        std::to_string(options.body_limit) + " bytes");
                   }
+                  require_utf8(with_body.body, "body");
                   route.handler(with_body, res);
                 });
     }
   }
+  // Before the page's files and the routes, and before any body is read: a refused request's
+  // connection is closed, since the body it may still send would be read as the next request.
+  http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    try {
+      require_path(req.path);
+      for (const auto& [key, value] : req.params) {
+        require_utf8(key, "query");
+        require_utf8(value, key);
+      }
+      for (const auto& [name, value] : req.headers) {
+        require_utf8(name, "header");
+        require_utf8(value, name);
+      }
+      if (req.has_header("Content-Length")) {
+        if (req.has_header("Transfer-Encoding")) {
+          throw ApiError(400,
+                         "Invalid header",
+                         "Content-Length and Transfer-Encoding together are ambiguous",
+                         {{"Content-Length", "with Transfer-Encoding"}});
+        }
+        std::vector<std::string> lengths;
+        for (std::size_t n = 0; n < req.get_header_value_count("Content-Length"); ++n) {
+          lengths.push_back(req.get_header_value("Content-Length", n));
+        }
+        content_length(lengths, options.checkpoint_limit);
+      }
+      return httplib::Server::HandlerResponse::Unhandled;
+    } catch (const ApiError& e) {
+      res.set_header("Connection", "close");
+      send_problem(res, e);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+  });
+  // Whatever a handler throws ends as problem details; an unexpected failure is a 500 whose
+  // request id is in the log with the message.
   http.set_exception_handler(
-      [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+      [this](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+        const auto internal = [&](const std::string& what) {
+          const std::int64_t id = ++internal_errors;
+          std::fprintf(stderr,
+                       "server: request %lld (%s %s) failed: %s\n",
+                       static_cast<long long>(id),
+                       req.method.c_str(),
+                       dump_text(json(req.path)).c_str(),
+                       what.c_str());
+          send_problem(res, ApiError(500, "Internal error", what), id);
+        };
         try {
           std::rethrow_exception(ep);
         } catch (const ApiError& e) {
           send_problem(res, e);
         } catch (const std::exception& e) {
-          send_problem(res, ApiError(500, "Internal error", e.what()));
+          internal(e.what());
+        } catch (...) {
+          internal("an exception that is not a std::exception");
         }
       });
   http.set_error_handler([](const httplib::Request& req, httplib::Response& res) {

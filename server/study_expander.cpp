@@ -906,8 +906,8 @@ Study expand_study(const nlohmann::json& document, const DatabaseTables& tables)
 Study expand_study_text(std::string_view text, const DatabaseTables& tables) {
   json document;
   try {
-    document = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
+    document = parse_json_text(text);
+  } catch (const std::exception& e) {  // too deep, parse_error, or out_of_range for 1e400
     throw StudyError({FieldProblem{"", std::string("not valid JSON: ") + e.what()}});
   }
   return expand_study(document, tables);

@@ -137,6 +137,12 @@ void check(const ParameterFilter& f) {
     ok = ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.');
   }
   if (!ok) throw std::invalid_argument("'" + f.path + "' is not a dotted case path");
+  // Text compares above every number in SQLite: "lt=abc" would match every run.
+  const bool ordered = f.op != "eq" && f.op != "ne";
+  if ((ordered && !f.value.is_number()) ||
+      (f.value.is_number_float() && !std::isfinite(f.value.get<double>()))) {
+    throw std::invalid_argument(f.op + " needs a finite number, not " + f.value.dump());
+  }
 }
 
 Submission StudyStore::submit(const Study& study,

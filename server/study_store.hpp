@@ -74,7 +74,8 @@ class StudyStore {
   Db& db_;
 };
 
-// Throws std::invalid_argument for an operator or a path that is not a dotted name.
+// Throws std::invalid_argument for an operator or a path that is not a dotted name, and for a
+// value that is no finite number where one is needed (lt, le, gt, ge compare numbers).
 void check(const ParameterFilter& f);
 
 }  // namespace rollsim::server

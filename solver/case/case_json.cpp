@@ -416,11 +416,38 @@ CaseSpec parse_case(const nlohmann::json& j) {
   return spec;
 }
 
+nlohmann::json parse_json_text(std::string_view text) {
+  // nlohmann's parser is iterative, but the walks of the document it builds recurse: the depth
+  // is counted before, skipping strings (where brackets are text).
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t n = 0; n < text.size(); ++n) {
+    const char c = text[n];
+    if (in_string) {
+      if (c == '\\') {
+        ++n;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) {
+        throw std::invalid_argument("nested deeper than " + std::to_string(kMaxJsonDepth) +
+                                    " arrays and objects at byte " + std::to_string(n));
+      }
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return json::parse(text);
+}
+
 CaseSpec parse_case_text(std::string_view text) {
   json j;
   try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
+    j = parse_json_text(text);
+  } catch (const std::exception& e) {  // too deep, parse_error, or out_of_range for 1e400
     throw std::invalid_argument(std::string("case: not valid JSON: ") + e.what());
   }
   return parse_case(j);

@@ -16,6 +16,16 @@ struct StaticEquilibrium;
 
 namespace rollsim {
 
+// The deepest nesting of arrays and objects that JSON text from a user may have: far beyond any
+// case or study, and shallow enough that the recursive walks of a document (copy, dump, compare)
+// cannot overflow the stack.
+inline constexpr int kMaxJsonDepth = 64;
+
+// JSON text parsed after a check of its nesting; text nested deeper than kMaxJsonDepth throws
+// std::invalid_argument naming the byte where it gets too deep, text that is not JSON throws
+// nlohmann::json::exception (parse_error, or out_of_range for 1e400).
+nlohmann::json parse_json_text(std::string_view text);
+
 // Reads a case: missing keys take their defaults; an unknown key, a value of the wrong type
 // (2.5 for an integer), an unknown enum name or a value out of range (validate) throws
 // std::invalid_argument whose message starts with the key's path ("flow.mach: ...").

@@ -239,6 +239,18 @@ TEST(Case, OutOfRangeValuesNameTheirPath) {
   EXPECT_EQ(error("/time/tau_end", 10.3), "") << "tau_end need not be a multiple of dtau";
 }
 
+// Nesting is bounded before the text is parsed: a document's recursive walks (dump, copy)
+// would overflow the stack at 100,000 levels.
+TEST(Case, TextNestedTooDeeplyIsRefused) {
+  const std::string deep = std::string(100'000, '[') + std::string(100'000, ']');
+  EXPECT_EQ(error_of([&] { parse_case_text(deep); }),
+            "case: not valid JSON: nested deeper than 64 arrays and objects at byte 64");
+  const std::string at_limit = std::string(64, '[') + std::string(64, ']');
+  EXPECT_EQ(parse_json_text(at_limit).size(), 1u);
+  // Brackets in strings are text.
+  EXPECT_EQ(parse_json_text("{\"name\": \"" + std::string(1000, '[') + "\\\"\"}").size(), 1u);
+}
+
 TEST(Case, TextThatIsNotJsonIsRefused) {
   EXPECT_TRUE(
       starts_with(error_of([] { parse_case_text("{\"flow\": "); }), "case: not valid JSON: "));

@@ -1,0 +1,187 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""The study service against requests made to break it, sent as raw bytes (no client library
+would send them): invalid UTF-8 in a query, a header or a body, JSON nested 100,000 deep, bogus
+Content-Length headers, a NUL in a page path, filters that are not numbers, the bearer scheme in
+lower case. Each gets its 4xx at once, nothing is stored, and the server lives on. Then the
+files a study may name, and the start-up checks of the token and the loopback bind. Same harness and arguments as
+service_e2e_test.py.
+
+Usage: service_hostile_test.py ROLLSIM_SERVER ROLLSIM_WORKER ROLLSIM SCRATCH_DIR [TEST ...]
+"""
+import json
+import os
+import re
+import socket
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import service_e2e_test as e2e  # noqa: E402
+from service_robustness_test import stored_counts  # noqa: E402
+
+check = e2e.check
+TOKEN = "s3cret"
+
+
+def raw_request(server, head, body=b""):
+    """Sends `head` (the request line and headers, without the blank line) and `body` as they
+    are; returns (status, problem or None, seconds to the answer)."""
+    host, port = server.url[len("http://"):].split(":")
+    start = time.time()
+    with socket.create_connection((host, int(port)), timeout=10) as s:
+        s.sendall(head + b"\r\nHost: test\r\nConnection: close\r\n\r\n" + body)
+        answer = b""
+        while True:
+            try:
+                chunk = s.recv(65536)
+            except ConnectionResetError:
+                break
+            if not chunk:
+                break
+            answer += chunk
+    elapsed = time.time() - start
+    top, _, content = answer.partition(b"\r\n\r\n")
+    check(top.startswith(b"HTTP/1.1 "), f"{head[:80]!r}: no HTTP answer: {answer[:200]!r}")
+    status = int(top.split()[1])
+    problem = json.loads(content) if b"application/problem+json" in top else None
+    return status, problem, elapsed
+
+
+def test_malformed_requests(home):
+    server = e2e.Server(home, workers=0, token=TOKEN).start()
+    auth = f"Authorization: Bearer {TOKEN}".encode()
+    deep = b"[" * 100_000 + b"]" * 100_000
+    try:
+        # (what, request head, body, status, the error path named or None)
+        cases = [
+            ("invalid UTF-8 in a query value", b"GET /api/runs?state=%FF HTTP/1.1", b"", 400,
+             "state"),
+            ("invalid UTF-8 in a query name", b"GET /api/runs?%C0%AF=1 HTTP/1.1", b"", 400,
+             "query"),
+            ("invalid UTF-8 in a header", b"GET /api/health HTTP/1.1\r\nX-Note: caf\xe9", b"",
+             400, "X-Note"),
+            ("invalid UTF-8 in a body", b"POST /api/studies HTTP/1.1\r\n" + auth +
+             b"\r\nContent-Length: 13", b'{"name": "\xff"}', 400, "body"),
+            ("a study nested 100,000 deep", b"POST /api/studies HTTP/1.1\r\n" + auth +
+             b"\r\nContent-Length: %d" % len(deep), deep, 422, ""),
+            ("a claim nested 100,000 deep", b"POST /api/worker/claim HTTP/1.1\r\n" + auth +
+             b"\r\nContent-Length: %d" % len(deep), deep, 400, ""),
+            ("an ordered filter on text",
+             b"GET /api/runs?param.numerics.dissipation.vis4.lt=abc HTTP/1.1", b"", 400,
+             "param.numerics.dissipation.vis4.lt"),
+            ("an ordered filter on NaN",
+             b"GET /api/outcomes?param.numerics.dissipation.vis4.ge=NaN HTTP/1.1", b"", 400,
+             "param.numerics.dissipation.vis4.ge"),
+            ("a filter beyond the doubles",
+             b"GET /api/runs?param.numerics.dissipation.vis4.gt=1e999 HTTP/1.1", b"", 400,
+             "param.numerics.dissipation.vis4.gt"),
+            ("NUL in a page path", b"GET /index.html%00.js HTTP/1.1", b"", 400, "path"),
+            ("NUL in an API path", b"GET /api/health%00 HTTP/1.1", b"", 400, "path"),
+            ("a Content-Length beyond 64 bits",
+             b"GET /api/health HTTP/1.1\r\nContent-Length: 123456789012345678901234567890",
+             b"", 413, None),
+            ("a Content-Length beyond every limit",
+             b"POST /api/studies HTTP/1.1\r\nContent-Length: 1000000000000", b"", 413, None),
+            ("a negative Content-Length", b"GET /api/health HTTP/1.1\r\nContent-Length: -1",
+             b"", 400, "Content-Length"),
+            ("two differing Content-Lengths", b"POST /api/studies HTTP/1.1\r\n" + auth +
+             b"\r\nContent-Length: 2\r\nContent-Length: 3", b"{}", 400, "Content-Length"),
+            ("Content-Length with chunks", b"POST /api/studies HTTP/1.1\r\n" + auth +
+             b"\r\nContent-Length: 7\r\nTransfer-Encoding: chunked", b"2\r\n{}\r\n0\r\n\r\n", 400,
+             "Content-Length"),
+        ]
+        for what, head, body, status, error_path in cases:
+            before = stored_counts(server)
+            got, problem, elapsed = raw_request(server, head, body)
+            check(server.process.poll() is None, f"{what}: the server ended")
+            check(got == status, f"{what}: {got}, expected {status}: {problem}")
+            check(elapsed < 2.0, f"{what}: answered after {elapsed:.1f} s")
+            check(problem and problem["status"] == status and problem["detail"],
+                  f"{what}: not problem details: {problem}")
+            if error_path is not None:
+                paths = [e["path"] for e in problem.get("errors", [])]
+                check(error_path in paths, f"{what}: errors {paths} do not name {error_path}")
+            check(stored_counts(server) == before, f"{what}: something was stored")
+
+        # The scheme is case-insensitive; the token is not.
+        study = json.dumps(e2e.vis4_study("lower", 3, [2.0])).encode()
+        for scheme, status in [(b"bearer", 202), (b"BEARER", 200), (b"Bearer", 200),
+                               (b"bearer  ", 200), (b"Basic", 401)]:
+            head = (b"POST /api/studies HTTP/1.1\r\nAuthorization: " + scheme + b" " +
+                    TOKEN.encode() + b"\r\nIdempotency-Key: lower\r\nContent-Length: %d" %
+                    len(study))
+            got, problem, _ = raw_request(server, head, study)
+            check(got == status, f"scheme {scheme!r}: {got}, expected {status}: {problem}")
+        got, problem, _ = raw_request(
+            server, b"POST /api/studies HTTP/1.1\r\nAuthorization: bearer S3CRET\r\n"
+            b"Content-Length: %d" % len(study), study)
+        check(got == 401, f"a token in another case: {got}")
+        check(server.get("/api/health")["status"] == "ok", "the server does not answer")
+    finally:
+        server.stop()
+
+
+def test_named_files(home):
+    """A study over REST names no file of the server, by any path."""
+    server = e2e.Server(home, workers=0).start()
+    try:
+        study = e2e.vis4_study("restart", 3, [2.0])
+        for path in ["/etc/passwd", "../../study.sqlite"]:
+            study["case"]["steady"]["restart"] = path
+            before = stored_counts(server)
+            e2e.expect_problem(server, "POST", "/api/studies", 422, study, "case.steady.restart")
+            check(stored_counts(server) == before, f"restart {path}: something was stored")
+    finally:
+        server.stop()
+
+
+def start_server(home, *args):
+    """rollsim-server with `args`; (process, url or None when it ended instead)."""
+    os.makedirs(home, exist_ok=True)
+    process = subprocess.Popen(
+        [e2e.SERVER, "--db", os.path.join(home, "study.sqlite"), "--data",
+         os.path.join(home, "data"), "--port", "0", *args],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    for line in process.stdout:
+        match = re.search(r"listening on (http://[0-9.]+:[0-9]+)/", line)
+        if match:
+            return process, match.group(1)
+    process.wait(timeout=10)
+    return process, None
+
+
+def test_startup_checks(home):
+    env_token = os.environ.pop("ROLLSIM_TOKEN", None)
+    try:
+        for args in [("--token", " "), ("--token", "\t"), ("--bind", "0.0.0.0", "--token", " ")]:
+            process, url = start_server(home, *args)
+            if url:
+                process.terminate()
+                process.wait(timeout=30)
+            check(url is None and process.returncode != 0, f"{args}: the server started")
+            error = process.stderr.read()
+            check("--token" in error, f"{args}: the refusal does not name --token: {error!r}")
+        process, url = start_server(home, "--bind", "0.0.0.0")
+        check(url is None and "--bind" in process.stderr.read(),
+              "a public bind without a token was not refused")
+        # Any address of 127.0.0.0/8 is loopback.
+        process, url = start_server(home, "--bind", "127.0.0.2")
+        try:
+            check(url and url.startswith("http://127.0.0.2:"), "127.0.0.2 was refused")
+            with socket.create_connection(("127.0.0.2", int(url.rsplit(":", 1)[1])), 10) as s:
+                s.sendall(b"GET /api/health HTTP/1.1\r\nHost: t\r\nConnection: close\r\n\r\n")
+                check(s.recv(100).startswith(b"HTTP/1.1 200"), "no answer on 127.0.0.2")
+        finally:
+            if url:
+                process.terminate()
+                process.wait(timeout=30)
+    finally:
+        if env_token is not None:
+            os.environ["ROLLSIM_TOKEN"] = env_token
+
+
+if __name__ == "__main__":
+    e2e.run_scenarios({"malformed_requests": test_malformed_requests,
+                       "named_files": test_named_files, "startup_checks": test_startup_checks})
