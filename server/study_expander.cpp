@@ -668,7 +668,7 @@ std::string blame(const std::string& message,
 // What a run's progress counts to: physical steps, or a database's items.
 int steps_of(const CaseSpec& spec) {
   if (spec.model.engine == EngineKind::kDatabase) return flow::DatabaseBuilder(spec).items_total();
-  return static_cast<int>(std::llround(spec.time.tau_end / spec.time.dtau));
+  return static_cast<int>(physical_steps(spec.time));
 }
 
 // The stored database a case names (model.database, a positive id), if any.

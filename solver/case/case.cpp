@@ -4,8 +4,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <initializer_list>
-#include <limits>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -21,8 +21,6 @@
 namespace rollsim {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 [[noreturn]] void fail(const std::string& path, const std::string& problem) {
   throw std::invalid_argument(path + ": " + problem);
 }
@@ -34,7 +32,7 @@ std::string show(double value) {
   return std::string(text, result.ptr);
 }
 
-// An interval of allowed values; an infinite end is no bound.
+// An interval of allowed values: every number of a case has both ends (schema/case.schema.json).
 struct Range {
   double lo;
   double hi;
@@ -42,8 +40,6 @@ struct Range {
   bool hi_open;
 };
 
-constexpr Range at_least(double lo) { return {lo, kInf, false, true}; }
-constexpr Range above(double lo) { return {lo, kInf, true, true}; }
 constexpr Range closed_interval(double lo, double hi) { return {lo, hi, false, false}; }
 constexpr Range open_interval(double lo, double hi) { return {lo, hi, true, true}; }
 constexpr Range left_open_interval(double lo, double hi) { return {lo, hi, true, false}; }
@@ -60,8 +56,6 @@ void check(const std::string& path, double value, Range r) {
   const bool low = r.lo_open ? value <= r.lo : value < r.lo;
   const bool high = r.hi_open ? value >= r.hi : value > r.hi;
   if (!low && !high) return;
-  if (r.hi == kInf)
-    fail(path, show(value) + (r.lo_open ? " is not above " : " is below ") + show(r.lo));
   fail(path,
        show(value) + " is not in " + (r.lo_open ? "(" : "[") + show(r.lo) + ", " + show(r.hi) +
            (r.hi_open ? ")" : "]"));
@@ -69,6 +63,14 @@ void check(const std::string& path, double value, Range r) {
 
 void check_at_least(const std::string& path, int value, int lo) {
   if (value < lo) fail(path, std::to_string(value) + " is below " + std::to_string(lo));
+}
+
+// An upper bound checked after the key's lower one, which keeps its own message.
+void check_at_most(const std::string& path, int value, int hi) {
+  if (value > hi) fail(path, std::to_string(value) + " is above " + std::to_string(hi));
+}
+void check_at_most(const std::string& path, double value, double hi) {
+  if (value > hi) fail(path, show(value) + " is above " + show(hi));
 }
 
 void check_in(const std::string& path, int value, int lo, int hi) {
@@ -106,8 +108,19 @@ void validate_grid(const GridSettings& g) {
   // With the preset's dims this can only fail on the two lengths, which it names by their case
   // paths; so a failure after set_dims below is the dims'.
   grid::validate(spec);
+  check_at_most("grid.farfield_upstream", g.farfield_upstream, 100.0);
+  check_at_most("grid.wake_length", g.wake_length, 100.0);
   if (!g.dims) return;
   const auto [ni, nj, nk] = *g.dims;
+  for (int n = 0; n < 3; ++n) {
+    check_at_most("grid.dims[" + std::to_string(n) + "]", (*g.dims)[n], kMaxGridDim);
+  }
+  // Each dimension within its bound can still make a grid beyond any machine's memory.
+  const std::int64_t points = std::int64_t{ni} * nj * nk;
+  if (points > kMaxGridPoints) {
+    fail("grid.dims",
+         std::to_string(points) + " points is above " + std::to_string(kMaxGridPoints));
+  }
   grid::set_dims(spec, ni, nj, nk);
   relabel([&] { grid::validate(spec); },
           {{"grid.ni_wing: ", "grid.dims[0]: ni_wing "},
@@ -125,8 +138,10 @@ void validate_flow(const FlowSettings& f) {
 void validate_multigrid(const MultigridSettings& m, const std::string& path) {
   check_in(path + ".levels", m.levels, 1, 6);
   check_at_least(path + ".pre_sweeps", m.pre_sweeps, 1);
+  check_at_most(path + ".pre_sweeps", m.pre_sweeps, 20);
   check_at_least(path + ".post_sweeps", m.post_sweeps, 0);
-  check(path + ".coarse_vis2", m.coarse_vis2, at_least(0.0));
+  check_at_most(path + ".post_sweeps", m.post_sweeps, 20);
+  check(path + ".coarse_vis2", m.coarse_vis2, closed_interval(0.0, 10.0));
 }
 
 void validate_numerics(const NumericsSettings& n) {
@@ -134,6 +149,8 @@ void validate_numerics(const NumericsSettings& n) {
   check_finite("numerics.dissipation.vis2", d.vis2);
   check_finite("numerics.dissipation.vis4", d.vis4);
   flux::from_vis(d.vis2, d.vis4);  // the scheme's own rule; its message names the case path
+  check_at_most("numerics.dissipation.vis2", d.vis2, 10.0);
+  check_at_most("numerics.dissipation.vis4", d.vis4, 100.0);
 
   const UpwindSettings& u = n.upwind;
   check_finite("numerics.upwind.entropy_fix", u.entropy_fix);
@@ -147,6 +164,7 @@ void validate_numerics(const NumericsSettings& n) {
       },
       {{"numerics.muscl.kappa", "numerics.upwind.muscl_kappa"},
        {"numerics.muscl.epsilon", "numerics.upwind.limiter_epsilon"}});
+  check_at_most("numerics.upwind.limiter_epsilon", u.limiter_epsilon, 1.0);
 
   check("numerics.matrix.acoustic_floor", n.matrix.acoustic_floor, closed_interval(0.0, 1.0));
   check("numerics.matrix.convective_floor", n.matrix.convective_floor, closed_interval(0.0, 1.0));
@@ -164,29 +182,36 @@ void validate_numerics(const NumericsSettings& n) {
 void validate_steady(const SteadySettings& s) {
   check("steady.phi_deg", s.phi_deg, closed_interval(-90.0, 90.0));
   check("steady.delta_deg", s.delta_deg, closed_interval(-10.0, 10.0));
-  check_at_least("steady.max_cycles", s.max_cycles, 1);
+  check_in("steady.max_cycles", s.max_cycles, 1, 100000);
   check("steady.residual_drop", s.residual_drop, left_open_interval(0.0, 16.0));
 }
 
 void validate_time(const TimeSettings& t) {
-  check("time.dtau", t.dtau, above(0.0));
-  check("time.tau_end", t.tau_end, at_least(0.0));
-  check_at_least("time.inner_max_cycles", t.inner_max_cycles, 1);
-  check("time.inner_residual_drop", t.inner_residual_drop, above(0.0));
-  check("time.inner_cl_change", t.inner_cl_change, at_least(0.0));
+  check("time.dtau", t.dtau, closed_interval(1e-3, 10.0));
+  check("time.tau_end", t.tau_end, closed_interval(0.5, 1e5));
+  // The ranges alone allow 1e8 steps (or none): the count is what a run costs.
+  const long long steps = physical_steps(t);
+  if (steps < 1 || steps > kMaxPhysicalSteps) {
+    fail("time.tau_end",
+         show(t.tau_end) + " with time.dtau " + show(t.dtau) + " gives " + std::to_string(steps) +
+             " physical steps, not 1 to " + std::to_string(kMaxPhysicalSteps));
+  }
+  check_in("time.inner_max_cycles", t.inner_max_cycles, 1, 1000);
+  check("time.inner_residual_drop", t.inner_residual_drop, left_open_interval(0.0, 16.0));
+  check("time.inner_cl_change", t.inner_cl_change, closed_interval(0.0, 1.0));
   check_in("time.inner_anderson_depth", t.inner_anderson_depth, 0, 20);
   if (t.inner_multigrid) validate_multigrid(*t.inner_multigrid, "time.inner_multigrid");
 }
 
 void validate_motion(const MotionSettings& m) {
   check("motion.phi0_deg", m.phi0_deg, closed_interval(-90.0, 90.0));
-  check_finite("motion.dphi0_dtau", m.dphi0_dtau);
-  check("motion.inertia", m.inertia, above(0.0));
-  check("motion.rho_inf", m.rho_inf, above(0.0));
-  check("motion.s_ref", m.s_ref, above(0.0));
-  check("motion.l_ref", m.l_ref, above(0.0));
+  check("motion.dphi0_dtau", m.dphi0_dtau, closed_interval(-10.0, 10.0));
+  check("motion.inertia", m.inertia, left_open_interval(0.0, 1e6));
+  check("motion.rho_inf", m.rho_inf, left_open_interval(0.0, 100.0));
+  check("motion.s_ref", m.s_ref, left_open_interval(0.0, 1e4));
+  check("motion.l_ref", m.l_ref, left_open_interval(0.0, 1e3));
   check("motion.amplitude_deg", m.amplitude_deg, closed_interval(-90.0, 90.0));
-  check("motion.reduced_frequency", m.reduced_frequency, at_least(0.0));
+  check("motion.reduced_frequency", m.reduced_frequency, closed_interval(0.0, 100.0));
 }
 
 // Segments tile [0, tau_end of the last] without gaps or overlaps, in order.
@@ -208,6 +233,7 @@ void validate_segments(const std::vector<ScheduleSegment>& segments) {
     if (!(s.tau_end > s.tau_start)) {
       fail(path + "tau_end", show(s.tau_end) + " is not above tau_start " + show(s.tau_start));
     }
+    check_at_most(path + "tau_end", s.tau_end, kMaxScheduleTau);
     check(path + "delta_start_deg", s.delta_start_deg, closed_interval(-10.0, 10.0));
     check(path + "delta_end_deg", s.delta_end_deg, closed_interval(-10.0, 10.0));
     check(path + "amplitude_deg", s.amplitude_deg, closed_interval(-10.0, 10.0));
@@ -227,11 +253,11 @@ void validate_schedule(const ScheduleSettings& s) {
 }
 
 void validate_output(const OutputSettings& o) {
-  check_at_least("output.checkpoint_every", o.checkpoint_every, 1);
-  check_at_least("output.progress_every", o.progress_every, 1);
+  check_in("output.checkpoint_every", o.checkpoint_every, 1, kMaxPhysicalSteps);
+  check_in("output.progress_every", o.progress_every, 1, kMaxPhysicalSteps);
   for (std::size_t n = 0; n < o.snapshot_tau.size(); ++n) {
     const std::string path = "output.snapshot_tau[" + std::to_string(n) + "]";
-    check(path, o.snapshot_tau[n], at_least(0.0));
+    check(path, o.snapshot_tau[n], closed_interval(0.0, kMaxScheduleTau));
     if (n > 0 && !(o.snapshot_tau[n] > o.snapshot_tau[n - 1])) {
       fail(path,
            show(o.snapshot_tau[n]) + " is not above the one before, " +
@@ -242,7 +268,7 @@ void validate_output(const OutputSettings& o) {
 
 void validate_model(const ModelSettings& m, const FlowSettings& flow) {
   check_at_least("model.database", m.database, 0);
-  check("model.hysteresis_tolerance", m.hysteresis_tolerance, at_least(0.0));
+  check("model.hysteresis_tolerance", m.hysteresis_tolerance, closed_interval(0.0, 1.0));
   const bool level2 = m.engine == EngineKind::kLevel2 || m.engine == EngineKind::kLevel2Hysteresis;
   if (!m.table) {
     if (level2) fail("model.table", "the level-2 engines need a table (a database's table.json)");
@@ -267,12 +293,12 @@ void validate_database(const DatabaseSettings& d) {
     fail("database.phi_max_deg",
          show(d.phi_max_deg) + " is not above phi_min_deg " + show(d.phi_min_deg));
   }
-  check("database.phi_step_deg", d.phi_step_deg, at_least(0.25));
+  check("database.phi_step_deg", d.phi_step_deg, closed_interval(0.25, 180.0));
   const double intervals = (d.phi_max_deg - d.phi_min_deg) / d.phi_step_deg;
-  if (std::abs(intervals - std::round(intervals)) > 1e-9 * intervals || intervals > 360.0) {
-    fail(
-        "database.phi_step_deg",
-        show(d.phi_step_deg) + " does not divide phi_max_deg - phi_min_deg into at most 360 steps");
+  if (std::abs(intervals - std::round(intervals)) > 1e-9 * intervals || intervals > 360.0 ||
+      std::round(intervals) < 1.0) {
+    fail("database.phi_step_deg",
+         show(d.phi_step_deg) + " does not divide phi_max_deg - phi_min_deg into 1 to 360 steps");
   }
   if (d.delta_deg.empty()) fail("database.delta_deg", "needs at least the deflection 0");
   bool has_zero = false;
@@ -286,8 +312,10 @@ void validate_database(const DatabaseSettings& d) {
   }
   if (!has_zero) fail("database.delta_deg", "must include 0 (the table's C_l is at delta = 0)");
   check("database.damping_amplitude_deg", d.damping_amplitude_deg, left_open_interval(0.0, 30.0));
-  check("database.damping_reduced_frequency", d.damping_reduced_frequency, above(0.0));
-  check_at_least("database.damping_periods", d.damping_periods, 2);
+  check("database.damping_reduced_frequency",
+        d.damping_reduced_frequency,
+        left_open_interval(0.0, 10.0));
+  check_in("database.damping_periods", d.damping_periods, 2, 100);
 }
 
 }  // namespace
@@ -303,6 +331,10 @@ void validate(const CaseSpec& spec) {
   validate_output(spec.output);
   validate_model(spec.model, spec.flow);
   validate_database(spec.database);
+}
+
+long long physical_steps(const TimeSettings& time) {
+  return std::llround(time.tau_end / time.dtau);
 }
 
 NumericsSettings inner_numerics(const CaseSpec& spec) {

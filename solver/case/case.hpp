@@ -230,6 +230,15 @@ struct CaseSpec {
   bool operator==(const CaseSpec&) const = default;
 };
 
+// The bounds of a case beyond which a run would not fit a machine or a lifetime (validate):
+inline constexpr long long kMaxPhysicalSteps = 1'000'000;  // physical time steps of a run
+inline constexpr int kMaxGridDim = 1025;                   // points along each grid.dims
+inline constexpr long long kMaxGridPoints = 1 << 24;       // points of the whole grid
+inline constexpr double kMaxScheduleTau = 1e6;             // schedule and snapshot times
+
+// The physical time steps of a run: tau_end / dtau, rounded (tau_end need not be a multiple).
+long long physical_steps(const TimeSettings& time);
+
 // Throws std::invalid_argument whose message starts with the JSON path of the offending field
 // ("numerics.dissipation.vis4: -1 is below 0").
 void validate(const CaseSpec& spec);

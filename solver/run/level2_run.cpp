@@ -23,9 +23,7 @@ dynamics::Level2Model model_of(const CaseSpec& spec) {
                                dynamics::roll_constant(spec.motion));
 }
 
-int steps_of(const TimeSettings& time) {
-  return static_cast<int>(std::llround(time.tau_end / time.dtau));
-}
+int steps_of(const TimeSettings& time) { return static_cast<int>(physical_steps(time)); }
 
 }  // namespace
 

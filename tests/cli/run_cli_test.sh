@@ -335,6 +335,11 @@ run bad --dir "$dir/bad" --set time.dtau=-1
 [ "$rc" -ne 0 ] || fail "bad: dtau = -1 was accepted"
 grep -q "time.dtau" "$dir/bad.err" || fail "bad: the error does not name time.dtau: $(cat "$dir/bad.err")"
 [ -z "$(find "$dir/bad" -name '*.h5' 2>/dev/null)" ] || fail "bad: files written: $(find "$dir/bad")"
+# A step count beyond the stated maximum (1,000,000) is refused before anything runs.
+run endless --dir "$dir/endless" --set time.tau_end=100000 --set time.dtau=0.001
+[ "$rc" -ne 0 ] || fail "endless: 1e8 physical steps were accepted"
+grep -q "time.tau_end: .* physical steps" "$dir/endless.err" ||
+  fail "endless: the error does not name time.tau_end: $(cat "$dir/endless.err")"
 # A resume of a finished run with the same case does nothing and keeps its history.
 run finished --dir "$dir/b" --resume
 expect_rc finished 0

@@ -202,10 +202,11 @@ TEST(Case, OutOfRangeValuesNameTheirPath) {
   };
   EXPECT_TRUE(starts_with(error("/numerics/dissipation/vis4", -1), "numerics.dissipation.vis4: "));
   EXPECT_EQ(error("/flow/mach", 1.2), "flow.mach: 1.2 is not in (0, 1)");
-  EXPECT_EQ(error("/time/dtau", 0), "time.dtau: 0 is not above 0");
+  EXPECT_EQ(error("/time/dtau", 0), "time.dtau: 0 is not in [0.001, 10]");
   EXPECT_EQ(error("/numerics/multigrid/levels", 7),
             "numerics.multigrid.levels: 7 is not in [1, 6]");
-  EXPECT_EQ(error("/time/inner_cl_change", -1e-12), "time.inner_cl_change: -1e-12 is below 0");
+  EXPECT_EQ(error("/time/inner_cl_change", -1e-12),
+            "time.inner_cl_change: -1e-12 is not in [0, 1]");
   EXPECT_EQ(error("/time/inner_anderson_depth", 21),
             "time.inner_anderson_depth: 21 is not in [0, 20]");
   EXPECT_EQ(error("/time/inner_anderson_depth", -1),
@@ -237,6 +238,29 @@ TEST(Case, OutOfRangeValuesNameTheirPath) {
   EXPECT_TRUE(
       starts_with(error("/numerics/lu_sgs/cfl", 0), "numerics.lu_sgs.cfl: 0 is not in (0, "));
   EXPECT_EQ(error("/time/tau_end", 10.3), "") << "tau_end need not be a multiple of dtau";
+}
+
+// The bounds that keep a run finite: what a step count or a grid would overflow is refused,
+// naming the key the user wrote.
+TEST(Case, RunsOfUnboundedCostAreRefused) {
+  const json base = to_json(CaseSpec{});
+  const auto error = [&](const std::string& pointer, json value) {
+    return parse_error(with(base, pointer, std::move(value)));
+  };
+  EXPECT_EQ(error("/time/tau_end", 1e300), "time.tau_end: 1e+300 is not in [0.5, 1e+05]");
+  EXPECT_EQ(error("/time/dtau", 1e-300), "time.dtau: 1e-300 is not in [0.001, 10]");
+  json long_run = with(base, "/time/tau_end", 1e5);
+  EXPECT_EQ(parse_error(with(long_run, "/time/dtau", 1e-3)),
+            "time.tau_end: 1e+05 with time.dtau 0.001 gives 100000000 physical steps, not 1 to "
+            "1000000");
+  json no_step = with(base, "/time/tau_end", 0.5);
+  EXPECT_EQ(parse_error(with(no_step, "/time/dtau", 10.0)),
+            "time.tau_end: 0.5 with time.dtau 10 gives 0 physical steps, not 1 to 1000000");
+  EXPECT_EQ(physical_steps(parse_case(with(long_run, "/time/dtau", 0.1)).time), 1'000'000);
+  EXPECT_EQ(error("/grid/dims", {1025, 1025, 1025}),
+            "grid.dims: 1076890625 points is above 16777216");
+  EXPECT_EQ(error("/grid/dims", {37, 1029, 17}), "grid.dims[1]: 1029 is above 1025");
+  EXPECT_EQ(error("/steady/max_cycles", 100001), "steady.max_cycles: 100001 is not in [1, 100000]");
 }
 
 // Nesting is bounded before the text is parsed: a document's recursive walks (dump, copy)
@@ -339,7 +363,7 @@ TEST(Case, SnapshotTimesAscend) {
   EXPECT_TRUE(
       starts_with(error_of([&] { validate(c); }), "output.snapshot_tau[2]: 20 is not above"));
   c.output.snapshot_tau = {-1.0};
-  EXPECT_EQ(error_of([&] { validate(c); }), "output.snapshot_tau[0]: -1 is below 0");
+  EXPECT_EQ(error_of([&] { validate(c); }), "output.snapshot_tau[0]: -1 is not in [0, 1e+06]");
 }
 
 // The fingerprint hashes to_json, and the exact round trip shows that to_json carries every
@@ -611,6 +635,33 @@ void expect_bounds(const json& base,
   if (schema.contains("exclusiveMaximum")) {
     refused(schema["exclusiveMaximum"]);
     accepted(step(schema["exclusiveMaximum"].get<double>(), -1.0));
+  }
+}
+
+// Every number of a case is bounded on both sides, so that no value makes a run overflow or
+// never end. Some are bounded otherwise: a segment starts where the one before ends, a database
+// is an id of the integer range, the roll angles of a database bound each other (min < max), and
+// its step divides their span.
+TEST_F(CaseSchema, EveryNumberHasARange) {
+  const auto bounded = [](const json& schema, const std::string& path) {
+    if (schema.value("type", json()) != "number" && schema.value("type", json()) != "integer") {
+      return;
+    }
+    EXPECT_TRUE(schema.contains("minimum") || schema.contains("exclusiveMinimum")) << path;
+    EXPECT_TRUE(schema.contains("maximum") || schema.contains("exclusiveMaximum")) << path;
+  };
+  for (const SchemaNode& node : nodes_) {
+    if (!node.leaf || node.path.starts_with("model.table") ||
+        node.path == "schedule.segments[0].tau_start" || node.path == "model.database" ||
+        node.path.starts_with("database.phi_")) {
+      continue;
+    }
+    if (node.schema.contains("anyOf")) continue;  // numerics.smoothing: -1 or [0, 10]
+    for (const json& element : node.schema.value("prefixItems", json::array())) {
+      bounded(element, node.path + "[]");
+    }
+    if (node.schema.contains("items")) bounded(node.schema["items"], node.path + "[]");
+    bounded(node.schema, node.path);
   }
 }
 
