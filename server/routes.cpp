@@ -332,6 +332,17 @@ void HttpService::Impl::add_routes() {
          } catch (const StudyError& e) {
            throw ApiError(422, "Invalid study", e.what(), e.problems());
          }
+         // A path would be opened on the server's machine (any file it can read); the command
+         // line, on the user's own, keeps them.
+         for (const ExpandedRun& run : study.runs) {
+           if (!run.case_json.at("steady").at("restart").get<std::string>().empty()) {
+             throw ApiError(422,
+                            "Invalid study",
+                            "case.steady.restart: a study submitted to the service names no file "
+                            "of the server; leave it empty",
+                            {{"case.steady.restart", "a server path is not accepted"}});
+           }
+         }
          std::optional<std::string> key;
          if (req.has_header("Idempotency-Key")) key = req.get_header_value("Idempotency-Key");
          if (key && (key->empty() || key->size() > 200)) {

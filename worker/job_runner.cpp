@@ -15,6 +15,7 @@
 #include "io/checkpoint.hpp"
 #include "io/sha256.hpp"
 #include "outcome_rows.hpp"
+#include "run/input_error.hpp"
 #include "run/run_loop.hpp"
 #include "verified_checkpoint.hpp"
 
@@ -206,6 +207,11 @@ RunEnd JobRunner::run_claimed(const server::Claim& claim) {
       return RunEnd::kLeaseLost;
     }
     return RunEnd::kSucceeded;
+  } catch (const run::InputError& e) {
+    // Another attempt would read the same file: the run fails, spending no retries.
+    std::fprintf(stderr, "worker: run %lld: %s\n", id, e.what());
+    backend_->fail_run(lease, std::string("input: ") + e.what());
+    return RunEnd::kFailed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "worker: run %lld: %s\n", id, e.what());
     backend_->fail_attempt(lease, e.what());

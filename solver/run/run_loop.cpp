@@ -14,6 +14,7 @@
 #include "io/pvd_collection.hpp"
 #include "io/solution_hdf5.hpp"
 #include "io/vtk_writer.hpp"
+#include "run/input_error.hpp"
 #include "run/level2_run.hpp"
 
 namespace rollsim::run {
@@ -97,10 +98,20 @@ std::unique_ptr<SteppedRun> start_run(
     case EngineKind::kLevel3: {
       std::optional<Array3<Cons>> steady_start;
       if (!spec.steady.restart.empty()) {
-        steady_start = io::read_solution_hdf5(spec.steady.restart).U;
+        try {
+          steady_start = io::read_solution_hdf5(spec.steady.restart).U;
+        } catch (const std::exception& e) {
+          throw InputError("steady.restart: " + spec.steady.restart + ": " + e.what());
+        }
       }
-      return std::make_unique<Level3Run>(
-          flow::Simulation::start(spec, steady_start, steady_progress));
+      try {
+        return std::make_unique<Level3Run>(
+            flow::Simulation::start(spec, steady_start, steady_progress));
+      } catch (const std::invalid_argument& e) {
+        // The start checks the restart against the case's grid (its message names the key).
+        if (!steady_start) throw;
+        throw InputError(e.what());
+      }
     }
     case EngineKind::kLevel2:
     case EngineKind::kLevel2Hysteresis:

@@ -340,6 +340,11 @@ run endless --dir "$dir/endless" --set time.tau_end=100000 --set time.dtau=0.001
 [ "$rc" -ne 0 ] || fail "endless: 1e8 physical steps were accepted"
 grep -q "time.tau_end: .* physical steps" "$dir/endless.err" ||
   fail "endless: the error does not name time.tau_end: $(cat "$dir/endless.err")"
+# A restart that is no solution is an input error naming the key and the file.
+run unreadable --dir "$dir/unreadable" --set 'steady.restart="/etc/hostname"'
+[ "$rc" -ne 0 ] || fail "unreadable: a restart from /etc/hostname was accepted"
+grep -q "steady.restart: /etc/hostname: " "$dir/unreadable.err" ||
+  fail "unreadable: the error does not name steady.restart: $(cat "$dir/unreadable.err")"
 # A resume of a finished run with the same case does nothing and keeps its history.
 run finished --dir "$dir/b" --resume
 expect_rc finished 0

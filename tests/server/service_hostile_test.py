@@ -9,10 +9,12 @@ service_e2e_test.py.
 
 Usage: service_hostile_test.py ROLLSIM_SERVER ROLLSIM_WORKER ROLLSIM SCRATCH_DIR [TEST ...]
 """
+import hashlib
 import json
 import os
 import re
 import socket
+import sqlite3
 import subprocess
 import sys
 import time
@@ -124,7 +126,8 @@ def test_malformed_requests(home):
 
 
 def test_named_files(home):
-    """A study over REST names no file of the server, by any path."""
+    """A study over REST names no file of the server, by any path; a run whose file cannot be
+    read fails as an input error, spending no retries."""
     server = e2e.Server(home, workers=0).start()
     try:
         study = e2e.vis4_study("restart", 3, [2.0])
@@ -133,8 +136,41 @@ def test_named_files(home):
             before = stored_counts(server)
             e2e.expect_problem(server, "POST", "/api/studies", 422, study, "case.steady.restart")
             check(stored_counts(server) == before, f"restart {path}: something was stored")
+
+        # A run whose file cannot be read (as one stored before the rule would name): the case
+        # and its fingerprint changed in the database, then one local worker.
+        del study["case"]["steady"]["restart"]
+        created, _, _ = server.submit(study)
+        run = server.get(f"/api/runs?study_id={created['id']}")["items"][0]
+        case = server.get(f"/api/runs/{run['id']}")["case"]
+        check(run_fingerprint(case) == run["fingerprint"],
+              "run_fingerprint here is not case_json.cpp's (model version, or dump)")
+        case["steady"]["restart"] = os.path.join(home, "server.log")
+        with sqlite3.connect(os.path.join(home, "study.sqlite")) as db:
+            db.execute("UPDATE runs SET case_json = ?, fingerprint = ? WHERE id = ?",
+                       (json.dumps(case), run_fingerprint(case), run["id"]))
+        subprocess.run([e2e.WORKER, "--db", os.path.join(home, "study.sqlite"), "--data",
+                        os.path.join(home, "data"), "--exit-when-idle"], check=True, timeout=60,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        run = server.get(f"/api/runs/{run['id']}")
+        check(run["state"] == "failed", f"the run is {run['state']}, not failed")
+        check(len(run["attempt_log"]) == 1, f"retries spent: {run['attempt_log']}")
+        check("input: steady.restart: " in (run["error"] or ""), f"the reason: {run['error']}")
     finally:
         server.stop()
+
+
+def run_fingerprint(case):
+    """case_json.cpp's run_fingerprint of a resolved level-3 case."""
+    case = json.loads(json.dumps(case))
+    for key in ["name", "output", "database"]:
+        del case[key]
+    del case["time"]["tau_end"]
+    for key in ["database", "table", "table_branch", "hysteresis_tolerance"]:
+        del case["model"][key]
+    text = "rollsim-level3/1\n" + json.dumps(case, sort_keys=True, separators=(",", ":"),
+                                              ensure_ascii=False)
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def start_server(home, *args):
