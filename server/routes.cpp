@@ -1404,7 +1404,8 @@ void HttpService::Impl::register_routes() {
     }
   }
   // Before the page's files and the routes, and before any body is read: a refused request's
-  // connection is closed, since the body it may still send would be read as the next request.
+  // answer says Connection: close, since the body it may still send would be read as the next
+  // request (httplib itself keeps the connection until its read time-out).
   http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     try {
       require_path(req.path);
