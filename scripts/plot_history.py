@@ -3,7 +3,7 @@
 """The roll history of one or more coupled runs (`rollsim run --dir DIR`), overlaid: phi(tau),
 C_l(tau) and the elevon schedule delta(tau), with the inner cycles each step used.
 
-Usage: scripts/plot_history.py OUT.png DIR[=LABEL] [DIR[=LABEL] ...] [--tau FROM TO]
+Usage: scripts/plot_history.py OUT.png DIR[=LABEL] [DIR[=LABEL] ...] [--tau FROM TO] [--title T]
 Reads DIR/history.csv only (no rollsim code); --tau draws that stretch of time alone.
 """
 import argparse
@@ -28,6 +28,8 @@ def main():
     parser.add_argument("runs", nargs="+", help="DIR or DIR=LABEL")
     parser.add_argument("--tau", nargs=2, type=float, metavar=("FROM", "TO"),
                         help="draw only FROM <= tau <= TO")
+    parser.add_argument("--title", default="paper schedule",
+                        help="what the runs fly, after the case in the title")
     args = parser.parse_args()
     fig, axes = plt.subplots(4, 1, figsize=(10, 11), sharex=True,
                              gridspec_kw={"height_ratios": [3, 2, 1, 1]})
@@ -52,7 +54,7 @@ def main():
         ax.grid(True, alpha=0.3)
         ax.axhline(0.0, color="k", linewidth=0.5)
     axes[0].legend(loc="best")
-    axes[0].set_title("Free-to-roll delta wing, M = 0.5, alpha = 17 deg, paper schedule")
+    axes[0].set_title(f"Free-to-roll delta wing, M = 0.5, alpha = 17 deg, {args.title}")
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
     print(args.out)
