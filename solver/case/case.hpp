@@ -127,7 +127,7 @@ struct TimeSettings {                // case key: time (dual time stepping)
   int inner_anderson_depth = 0;
   // The multigrid of the inner cycles; absent: numerics.multigrid, which the steady start keeps.
   // The physical-time term damps the smooth errors the coarse levels are for, so a shallower
-  // multigrid may converge a step at less cost (on `medium`, not on `paper`: README).
+  // multigrid may converge a step at less cost (on `medium`, not on `paper`: docs/performance.md).
   std::optional<MultigridSettings> inner_multigrid;
 
   bool operator==(const TimeSettings&) const = default;
