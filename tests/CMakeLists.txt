@@ -93,11 +93,11 @@ gtest_discover_tests(rollsim_store_tests
   DISCOVERY_TIMEOUT 60)
 
 # The service end to end: real server, workers and SQLite file on a loopback port, one scenario
-# per test (each in its own scratch directory).
+# per test (each in its own scratch directory). Debian's python3, which has hypothesis.
 function(add_service_scenarios script)
   foreach(scenario IN LISTS ARGN)
     add_test(NAME service.${scenario}
-      COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/server/${script}.py
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/server/${script}.py
               $<TARGET_FILE:rollsim-server> $<TARGET_FILE:rollsim-worker> $<TARGET_FILE:rollsim>
               ${CMAKE_CURRENT_BINARY_DIR}/${script} ${scenario})
     set_tests_properties(service.${scenario} PROPERTIES TIMEOUT 600)
@@ -107,5 +107,6 @@ add_service_scenarios(service_e2e_test study_lifecycle worker_killed server_kill
 add_service_scenarios(service_robustness_test bad_inputs corrupt_checkpoint concurrency)
 add_service_scenarios(service_models_test models database_remote)
 add_service_scenarios(service_hostile_test malformed_requests named_files startup_checks)
+add_service_scenarios(service_fuzz_test fuzz_requests)
 include(e2e/web_tests.cmake)
 add_subdirectory(docs)
