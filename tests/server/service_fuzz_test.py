@@ -5,8 +5,9 @@ the same ones): every operation of /api/openapi.json with path parameters, query
 bodies drawn from what breaks servers (huge and negative numbers, text that is not UTF-8,
 random bytes, JSON of any shape), and valid studies with one value replaced, deleted or added.
 Whatever is sent, the server answers within its time bound with a status below 500, every error
-is problem details with that status, a refused study stores nothing, an accepted one can be read
-back, and the server is alive at the end. Same harness and arguments as service_e2e_test.py.
+is problem details with that status, a refused study stores nothing, every run of an accepted
+one has a case that schema/case.schema.json takes and at most a million steps, and the server is
+alive at the end. Same harness and arguments as service_e2e_test.py.
 
 Usage: service_fuzz_test.py ROLLSIM_SERVER ROLLSIM_WORKER ROLLSIM SCRATCH_DIR [TEST ...]
 """
@@ -19,6 +20,7 @@ import sys
 import time
 import urllib.parse
 
+import jsonschema
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -30,6 +32,9 @@ check = e2e.check
 TOKEN = "s3cret"
 EXAMPLES = 1000
 ANSWER_SECONDS = 5.0
+MAX_STEPS = 1_000_000
+CASE_SCHEMA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "schema",
+                           "case.schema.json")
 
 # Values that have broken servers: bounds of the integer types, non-numbers, separators.
 NASTY_TEXT = ["", "0", "-1", "1e999", "NaN", "-0", "9223372036854775808", "18446744073709551616",
@@ -161,6 +166,21 @@ def send(server, method, target, body, anonymous):
         connection.close()
 
 
+def check_runs_valid(server, study_id, what):
+    """Every run of an accepted study has a case that the schema takes and a step count within
+    the stated bound."""
+    validator = jsonschema.Draft202012Validator(json.load(open(CASE_SCHEMA)))
+    runs = server.get(f"/api/studies/{study_id}/runs?page_size=1000")["items"]
+    check(runs, f"{what}: accepted with no runs")
+    for run in runs[:20]:
+        case = server.get(f"/api/runs/{run['id']}")["case"]
+        errors = [f"{'.'.join(map(str, e.absolute_path))}: {e.message}"
+                  for e in validator.iter_errors(case)]
+        check(not errors, f"{what}: run {run['id']}'s case is not valid: {errors[:3]}")
+        steps = round(case["time"]["tau_end"] / case["time"]["dtau"])
+        check(1 <= steps <= MAX_STEPS, f"{what}: run {run['id']} has {steps} steps")
+
+
 def test_fuzz_requests(home):
     server = e2e.Server(home, workers=0, token=TOKEN).start()
     statuses = collections.Counter()
@@ -196,9 +216,7 @@ def test_fuzz_requests(home):
                     check(stored_counts(server)[0] == before[0], f"{what}: refused ({status}) "
                           "but stored")
                 elif status in (200, 202):
-                    created = json.loads(content)
-                    check(server.get(f"/api/studies/{created['id']}")["id"] == created["id"],
-                          f"{what}: accepted but not readable")
+                    check_runs_valid(server, json.loads(content)["id"], what)
 
         answers_every_request()
         print("statuses:", dict(sorted(statuses.items())), "studies:", dict(submitted))
