@@ -108,5 +108,6 @@ add_service_scenarios(service_robustness_test bad_inputs corrupt_checkpoint conc
 add_service_scenarios(service_models_test models database_remote)
 add_service_scenarios(service_hostile_test malformed_requests named_files startup_checks)
 add_service_scenarios(service_fuzz_test fuzz_requests)
+add_service_scenarios(service_openapi_test openapi_document)
 include(e2e/web_tests.cmake)
 add_subdirectory(docs)
