@@ -21,8 +21,11 @@ import time
 import urllib.parse
 
 import jsonschema
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
+
+# hypothesis keeps its files (here only the character tables) in the scratch directory.
+os.environ.setdefault("HYPOTHESIS_STORAGE_DIRECTORY", os.path.join(sys.argv[4], ".hypothesis"))
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import service_e2e_test as e2e  # noqa: E402
