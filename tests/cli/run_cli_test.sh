@@ -136,7 +136,7 @@ PY
 # snapshots_listed NAME DIR: the time series snapshots/solution.pvd lists the volume snapshots
 # at tau 4 and 20, once each, and a reader without VTK reads them.
 snapshots_listed() {
-  "$py" - "$2/snapshots" "$(dirname "$0")" <<'PY' || fail "$1: the snapshots in $2/snapshots"
+  "$py" - "$2/snapshots" "$(dirname "$0")/../../scripts" <<'PY' || fail "$1: the snapshots in $2/snapshots"
 import os, sys
 sys.path.insert(0, sys.argv[2])
 from vtk_xml import read_pvd, read_vts

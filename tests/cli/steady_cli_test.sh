@@ -55,7 +55,7 @@ PY
 
 # 2b. The volume solution for ParaView, read without VTK: its points are the solution file's
 #     nodes and its cell fields those of the state there.
-/usr/bin/python3 - "$dir/out/solution.vts" "$dir/out/solution.h5" "$(dirname "$0")" <<'PY' ||
+/usr/bin/python3 - "$dir/out/solution.vts" "$dir/out/solution.h5" "$(dirname "$0")/../../scripts" <<'PY' ||
 import json, sys
 import h5py, numpy as np
 sys.path.insert(0, sys.argv[3])

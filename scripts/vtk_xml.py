@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 """Reads the VTK XML files rollsim writes, with xml.etree and numpy alone (no VTK): a .vts
 StructuredGrid whose Float64 arrays lie in one raw appended block (UInt64 byte counts,
-little-endian), and a .pvd collection. Each reader asserts the layout a VTK reader relies on."""
+little-endian), and a .pvd collection. Each reader asserts the layout a VTK reader relies on.
+The CLI tests check the files with it; the plotting scripts read them with it."""
 import xml.etree.ElementTree as ET
 
 import numpy as np
