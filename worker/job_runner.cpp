@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "job_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -35,6 +37,9 @@ void WorkerSettings::validate() const {
   if (!(heartbeat_s > 0.0)) throw std::invalid_argument("heartbeat_s: must be positive");
   if (!(poll_s > 0.0)) throw std::invalid_argument("poll_s: must be positive");
   if (!(report_every_s >= 0.0)) throw std::invalid_argument("report_every_s: must be >= 0");
+  if (exit_when_idle_s && !(*exit_when_idle_s >= 0.0 && std::isfinite(*exit_when_idle_s))) {
+    throw std::invalid_argument("exit_when_idle_s: must be a finite number >= 0");
+  }
 }
 
 JobRunner::JobRunner(WorkerSettings settings,
@@ -46,6 +51,9 @@ JobRunner::JobRunner(WorkerSettings settings,
 
 int JobRunner::serve() {
   backend_ = connect_();
+  // Since the last run ended, or the start; a failed claim counts as idle too, so that a job
+  // whose server has gone away ends.
+  Clock::time_point idle_since = Clock::now();
   while (!stopping()) {
     std::optional<server::Claim> claim;
     try {
@@ -64,11 +72,23 @@ int JobRunner::serve() {
                      static_cast<long long>(claim->lease.run_id),
                      e.what());
       }
+      idle_since = Clock::now();
       continue;
     }
-    if (settings_.exit_when_idle) break;
-    const Clock::time_point idle = Clock::now();
-    while (!stopping() && seconds_since(idle) < settings_.poll_s) {
+    double wait_s = settings_.poll_s;
+    if (settings_.exit_when_idle_s) {
+      const double left_s = *settings_.exit_when_idle_s - seconds_since(idle_since);
+      if (left_s <= 0.0) {
+        std::printf("worker: no run to claim for %g s (--exit-when-idle): exiting\n",
+                    *settings_.exit_when_idle_s);
+        std::fflush(stdout);
+        break;
+      }
+      // The last claim comes when the idle time is up, not up to a poll interval later.
+      wait_s = std::min(wait_s, left_s);
+    }
+    const Clock::time_point polled = Clock::now();
+    while (!stopping() && seconds_since(polled) < wait_s) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }

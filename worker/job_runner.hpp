@@ -9,6 +9,7 @@
 #include <csignal>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "case/case.hpp"
@@ -22,7 +23,9 @@ struct WorkerSettings {
   double heartbeat_s = 20.0;    // between lease extensions (the lease is 60 s)
   double poll_s = 1.0;          // between claims while the queue is empty
   double report_every_s = 1.0;  // history rows reach the store at least this often
-  bool exit_when_idle = false;  // stop when the queue is empty instead of waiting
+  // Exit once no run was there to claim for this long [s] (a batch job should not hold its
+  // allocation with the queue empty); unset: wait for runs until stopped.
+  std::optional<double> exit_when_idle_s;
 
   // Throws std::invalid_argument naming the field.
   void validate() const;
@@ -39,7 +42,7 @@ class JobRunner {
             std::function<std::unique_ptr<RunBackend>()> connect,
             const volatile std::sig_atomic_t& stop_signal);
 
-  // Claims and runs until stopped (or idle, with exit_when_idle); returns the exit code.
+  // Claims and runs until stopped (or idle for exit_when_idle_s); returns the exit code.
   int serve();
   RunEnd run_claimed(const server::Claim& claim);
 

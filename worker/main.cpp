@@ -65,7 +65,12 @@ int main(int argc, char** argv) {
                  settings.report_every_s,
                  "seconds between history reports between checkpoints")
       ->capture_default_str();
-  app.add_flag("--exit-when-idle", settings.exit_when_idle, "stop when the queue is empty");
+  app.add_option("--exit-when-idle",
+                 settings.exit_when_idle_s,
+                 "exit 0 once no run was there to claim for S seconds (alone: at the first)")
+      ->expected(0, 1)
+      ->default_str("0")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
 
   settings.name += ":" + std::to_string(getpid());
