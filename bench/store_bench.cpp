@@ -10,11 +10,11 @@
 #include <optional>
 #include <string>
 
-#include "db.hpp"
-#include "job_queue.hpp"
-#include "result_store.hpp"
-#include "study_expander.hpp"
-#include "study_store.hpp"
+#include "store/db.hpp"
+#include "store/job_queue.hpp"
+#include "store/result_store.hpp"
+#include "store/study_expander.hpp"
+#include "store/study_store.hpp"
 
 namespace rollsim::server {
 namespace {

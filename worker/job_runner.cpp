@@ -16,9 +16,9 @@
 #include "heartbeat.hpp"
 #include "io/checkpoint.hpp"
 #include "io/sha256.hpp"
-#include "outcome_rows.hpp"
 #include "run/input_error.hpp"
 #include "run/run_loop.hpp"
+#include "store/outcome_rows.hpp"
 #include "verified_checkpoint.hpp"
 
 namespace rollsim::worker {

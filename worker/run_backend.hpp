@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "job_queue.hpp"
-#include "result_store.hpp"
+#include "store/job_queue.hpp"
+#include "store/result_store.hpp"
 
 namespace rollsim::worker {
 

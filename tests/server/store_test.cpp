@@ -14,12 +14,12 @@
 #include <vector>
 
 #include "../solver/scratch_files.hpp"
-#include "db.hpp"
-#include "events.hpp"
-#include "job_queue.hpp"
-#include "result_store.hpp"
-#include "study_expander.hpp"
-#include "study_store.hpp"
+#include "store/db.hpp"
+#include "store/events.hpp"
+#include "store/job_queue.hpp"
+#include "store/result_store.hpp"
+#include "store/study_expander.hpp"
+#include "store/study_store.hpp"
 
 namespace rollsim::server {
 namespace {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Study documents: each method's points and their order, the identities, every refusal naming its
 // study path, the files in studies/, and study.schema.json kept in step with the reader.
-#include "study_expander.hpp"
+#include "store/study_expander.hpp"
 
 #include <gtest/gtest.h>
 

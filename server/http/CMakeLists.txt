@@ -1,0 +1,29 @@
+# SPDX-License-Identifier: MIT
+# rollsim-server: the REST API (the routes by resource in routes/, in one table), the page, the
+# supervisor of local workers, on the store. Headers are included as "http/...".
+add_executable(rollsim-server
+  main.cpp
+  auth.cpp
+  http_guard.cpp
+  http_service.cpp
+  json_body.cpp
+  pagination.cpp
+  problem_details.cpp
+  request_params.cpp
+  route_table.cpp
+  routes/databases.cpp
+  routes/events.cpp
+  routes/outcomes.cpp
+  routes/page.cpp
+  routes/runs.cpp
+  routes/studies.cpp
+  routes/worker.cpp
+  server_files.cpp
+  server_options.cpp
+  surface_snapshots.cpp
+  worker_supervisor.cpp
+)
+target_link_libraries(rollsim-server PRIVATE rollsim_store PkgConfig::HTTPLIB CLI11::CLI11
+                      rollsim_warnings)
+target_compile_definitions(rollsim-server PRIVATE ROLLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           ROLLSIM_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: MIT
+// The equilibrium outcomes: across studies by filters, of one run, and a run's reclassification
+// from its stored history.
+#include <optional>
+#include <string>
+
+#include "case/case_json.hpp"
+#include "http/pagination.hpp"
+#include "http/problem_details.hpp"
+#include "http/request_params.hpp"
+#include "http/routes/routes.hpp"
+#include "http/routes/runs.hpp"
+#include "store/outcome_rows.hpp"
+#include "store/result_store.hpp"
+#include "store/study_store.hpp"
+
+namespace rollsim::server {
+
+void add_outcome_routes(RouteTable& routes, const RouteContext& context) {
+  routes.push_back(
+      {"GET",
+       "/api/outcomes",
+       "Equilibrium outcomes across studies; filters: kind, classification, branch, study_id, "
+       "state, and case values as param.<case path>[.op]=value",
+       {"page_size",
+        "page_token",
+        "kind",
+        "classification",
+        "branch",
+        "study_id",
+        "state",
+        "param.*"},
+       [context](const httplib::Request& req, httplib::Response& res) {
+         OutcomeFilter f;
+         f.kind = text_param(req, "kind");
+         f.classification = text_param(req, "classification");
+         f.branch = text_param(req, "branch");
+         f.run.study_id = id_param(req, "study_id");
+         f.run.state = text_param(req, "state");
+         for (ParameterFilter& p : run_filter_of(req).parameters) {
+           f.run.parameters.push_back(std::move(p));
+         }
+         auto d = context.db();
+         send_json(res, page_json(StudyStore(*d).outcomes(f, page_of(req))));
+       }});
+  routes.push_back(run_rows_route("/api/runs/{id}/outcomes",
+                                  "The run's equilibrium outcomes",
+                                  "outcomes",
+                                  context,
+                                  [](ResultStore& r, std::int64_t id) { return r.outcomes(id); }));
+  routes.push_back(
+      {"POST",
+       "/api/runs/{id}/classify",
+       "Recompute the run's equilibrium outcomes from its stored history",
+       {},
+       [context](const httplib::Request& req, httplib::Response& res) {
+         auto d = context.db();
+         const std::optional<std::string> case_text = StudyStore(*d).case_json(id_of(req));
+         if (!case_text) throw ApiError(404, "Not found", "no run " + req.matches[1].str());
+         ResultStore results(*d);
+         const std::vector<flow::StepRecord> history = results.history(id_of(req));
+         if (history.empty()) {
+           throw ApiError(409, "No history", "run " + req.matches[1].str() + " has no history yet");
+         }
+         const std::vector<OutcomeRow> rows =
+             classify_history(parse_case_text(*case_text), history, std::nullopt);
+         results.replace_outcomes(id_of(req), rows);
+         send_json(res, {{"run_id", id_of(req)}, {"outcomes", json_array(rows)}});
+       },
+       true});
+}
+
+}  // namespace rollsim::server

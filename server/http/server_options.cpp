@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: MIT
+#include "http/server_options.hpp"
+
+#include <arpa/inet.h>
+
+#include <cctype>
+#include <stdexcept>
+
+namespace rollsim::server {
+namespace {
+
+// All of 127.0.0.0/8 is the loopback network (RFC 1122), not only 127.0.0.1.
+bool is_loopback(const std::string& address) {
+  in_addr v4{};
+  if (inet_pton(AF_INET, address.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  return address == "::1" || address == "localhost";
+}
+
+}  // namespace
+
+void ServerOptions::validate() const {
+  if (db.empty()) throw std::invalid_argument("--db: must be given");
+  if (data.empty()) throw std::invalid_argument("--data: must be given");
+  if (port < 0 || port > 65535) throw std::invalid_argument("--port: must be in [0, 65535]");
+  if (workers < 0) throw std::invalid_argument("--workers: must be >= 0");
+  // A header's value loses its outer white space on the way: such a token, a blank one above
+  // all, would never match, yet would count as a token for a public bind.
+  const auto space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
+  if (!token.empty() && (space(token.front()) || space(token.back()))) {
+    throw std::invalid_argument("--token: begins or ends with white space (or is blank)");
+  }
+  if (!is_loopback(bind) && token.empty()) {
+    throw std::invalid_argument("--bind: " + bind +
+                                " is not a loopback address; give --token (or ROLLSIM_TOKEN)");
+  }
+  if (!(lease_s > 0.0)) throw std::invalid_argument("--lease: must be positive");
+  if (max_attempts < 1) throw std::invalid_argument("--max-attempts: must be >= 1");
+  if (max_event_streams < 1) throw std::invalid_argument("--max-event-streams: must be >= 1");
+  if (checkpoint_limit < body_limit) {
+    throw std::invalid_argument("checkpoint_limit: must be at least body_limit");
+  }
+}
+
+}  // namespace rollsim::server
