@@ -11,6 +11,7 @@ add_executable(rollsim-server
   problem_details.cpp
   request_params.cpp
   route_table.cpp
+  routes/admin.cpp
   routes/databases.cpp
   routes/events.cpp
   routes/outcomes.cpp

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // rollsim-server: wiring only. Migrates the database, serves the API and the page, supervises
 // the local workers, returns expired leases to the queue, and stops cleanly on SIGTERM/SIGINT.
+// `rollsim-server backup` copies the database consistently, the server running or not.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <csignal>
@@ -14,6 +15,7 @@
 #include "http/http_service.hpp"
 #include "http/server_options.hpp"
 #include "http/worker_supervisor.hpp"
+#include "store/backup.hpp"
 #include "store/db.hpp"
 #include "store/job_queue.hpp"
 
@@ -27,6 +29,30 @@ std::string beside_this_binary(const std::string& name) {
   return (std::filesystem::read_symlink("/proc/self/exe").parent_path() / name).string();
 }
 
+// The backup command: errors name the option at fault.
+int backup(const std::string& db, const std::string& to) {
+  try {
+    // Opening a missing file would make an empty database, and back that up.
+    if (!std::filesystem::is_regular_file(db)) {
+      throw std::invalid_argument("--db: " + db + ": no such file");
+    }
+    const std::filesystem::path dir = std::filesystem::path(to).parent_path();
+    if (!std::filesystem::is_directory(dir.empty() ? "." : dir)) {
+      throw std::invalid_argument("--to: no directory " + dir.string());
+    }
+    rollsim::server::Db source(db);
+    const std::int64_t bytes = rollsim::server::backup_database(source, to);
+    std::printf(
+        "backup: %s -> %s (%lld bytes)\n", db.c_str(), to.c_str(), static_cast<long long>(bytes));
+    return 0;
+  } catch (const rollsim::server::BackupTargetExists& e) {
+    std::fprintf(stderr, "rollsim-server backup: --to: %s\n", e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rollsim-server backup: %s\n", e.what());
+  }
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -37,8 +63,11 @@ int main(int argc, char** argv) {
   o.studies_dir = ROLLSIM_SOURCE_DIR "/studies";
   o.worker_binary = beside_this_binary("rollsim-worker");
   if (const char* token = std::getenv("ROLLSIM_TOKEN")) o.token = token;
-  app.add_option("--db", o.db, "the study database (SQLite file, created if absent)")->required();
-  app.add_option("--data", o.data, "data directory: run directories, worker logs")->required();
+  // Required unless the command is backup (CLI11 would require them of a subcommand too).
+  CLI::Option* db_option =
+      app.add_option("--db", o.db, "the study database (SQLite file, created if absent)");
+  CLI::Option* data_option =
+      app.add_option("--data", o.data, "data directory: run directories, worker logs");
   app.add_option("--port", o.port, "TCP port (0: any free port)")->capture_default_str();
   app.add_option("--bind", o.bind, "address to listen on")->capture_default_str();
   app.add_option("--workers", o.workers, "local worker processes to supervise")
@@ -55,7 +84,23 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-event-streams", o.max_event_streams, "concurrent SSE clients")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  CLI::App* backup_command = app.add_subcommand(
+      "backup", "copy the study database consistently (SQLite's online backup) to a new file");
+  std::string backup_db;
+  std::string backup_to;
+  backup_command->add_option("--db", backup_db, "the study database")->required();
+  backup_command->add_option("--to", backup_to, "the copy: a new file")->required();
+  try {
+    app.parse(argc, argv);
+    if (!*backup_command) {
+      for (const CLI::Option* option : {db_option, data_option}) {
+        if (option->count() == 0) throw CLI::RequiredError(option->get_name());
+      }
+    }
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (*backup_command) return backup(backup_db, backup_to);
 
   try {
     o.validate();

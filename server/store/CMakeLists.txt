@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # rollsim_study: study documents checked and expanded into resolved cases. rollsim_store: the
-# study database (SQLite): its queue, studies, results and databases, what the server and the
-# local workers share. Headers are included as "store/...".
+# study database (SQLite): its queue, studies, results, databases and online backup, what the
+# server and the local workers share. Headers are included as "store/...".
 add_library(rollsim_study study_expander.cpp)
 target_include_directories(rollsim_study PUBLIC ${PROJECT_SOURCE_DIR}/server)
 target_link_libraries(rollsim_study PUBLIC rollsim_io PRIVATE rollsim_warnings)
@@ -17,6 +17,7 @@ add_custom_command(
   COMMENT "Embedding the SQL migrations")
 
 add_library(rollsim_store
+  backup.cpp
   database_store.cpp
   db.cpp
   events.cpp

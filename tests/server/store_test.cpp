@@ -2,11 +2,13 @@
 // The study database's semantics (service.md): migrations, submission and idempotency, the
 // claim order, leases and their fencing, expiry spending attempts up to dead, release without
 // spending one, the users' actions, history rows with checkpoint registrations, stored
-// exactly and discarded beyond a resumed checkpoint, and database points with all their
-// breakdown criteria, also in a database migrated from before points kept them.
+// exactly and discarded beyond a resumed checkpoint, database points with all their breakdown
+// criteria, also in a database migrated from before points kept them, and the online backup.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "../solver/scratch_files.hpp"
+#include "store/backup.hpp"
 #include "store/db.hpp"
 #include "store/events.hpp"
 #include "store/job_queue.hpp"
@@ -255,6 +258,38 @@ TEST_F(Store, HistoryRowsAreStoredBitForBitAndDiscardedBeyondAResumedCheckpoint)
   dup.rows = {row(10)};
   EXPECT_THROW(results.report(next.lease, dup, 60.0), std::runtime_error) << "no doubled row";
   EXPECT_EQ(results.history(1).size(), 11u) << "the failed report changed nothing";
+}
+
+TEST_F(Store, ABackupIsACompleteCopyThatReplacesNoFile) {
+  submit_tiny();
+  const Claim c = *JobQueue(db_, settings_).claim("w1");
+  ResultStore results(db_);
+  ProgressReport first;
+  for (int step = 0; step <= 10; ++step) first.rows.push_back(row(step));
+  ASSERT_TRUE(results.report(c.lease, first, 60.0));
+  const std::string copy = scratch_.file("copy.sqlite");
+  EXPECT_GT(backup_database(db_, copy), 0);
+
+  ProgressReport more;
+  more.rows = {row(11)};
+  ASSERT_TRUE(results.report(c.lease, more, 60.0));
+  EXPECT_THROW(backup_database(db_, copy), BackupTargetExists);
+  EXPECT_THROW(backup_database(db_, scratch_.file("none/copy.sqlite")), std::runtime_error);
+  {
+    Db copied(copy);
+    EXPECT_EQ(ResultStore(copied).history(1), first.rows)
+        << "the copy is the database of its time, kept";
+    EXPECT_EQ(StudyStore(copied).study(1)->at("runs_total"), 2);
+  }
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(scratch_.path())) {
+    files.push_back(entry.path().filename().string());
+  }
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files,
+            (std::vector<std::string>{
+                "copy.sqlite", "study.sqlite", "study.sqlite-shm", "study.sqlite-wal"}))
+      << "no temporary file is left, and no directory made";
 }
 
 TEST_F(Store, CheckpointRegistrationsFollowTheGenerationsOnDisk) {

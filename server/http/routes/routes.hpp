@@ -22,5 +22,7 @@ void add_event_routes(RouteTable& routes, const RouteContext& context);
 void add_database_routes(RouteTable& routes, const RouteContext& context);
 // worker.cpp: the protocol of rollsim-worker --server (claims, leases, reports, files).
 void add_worker_routes(RouteTable& routes, const RouteContext& context);
+// admin.cpp: the online backup of the study database.
+void add_admin_routes(RouteTable& routes, const RouteContext& context);
 
 }  // namespace rollsim::server
