@@ -9,6 +9,11 @@ A flow that settles gives a range near zero and a steady value that the stalled 
 could not give; a flow that keeps moving (an unsteady burst) gives its time mean and the band it
 moves in. The run is resumable: the same command again continues from its newest checkpoint.
 
+Each physical step ends on the case's inner residual drop or cycle limit only
+(time.inner_cl_change 0 unless --set says otherwise): the C_l-change rule serves the coupled
+runs, and at a symmetric attitude, where C_l is zero by symmetry however the flow moves, it would
+end every step after two cycles.
+
     scripts/fixed_phi.py --case studies/cases/paper.json --phi 10 --start DIR/solution.h5 \\
         --out DIR/fixed --tau 20 [--from-tau 5] [--set path=value ...]
 
@@ -36,7 +41,7 @@ def run(rollsim, case, phi, delta, start, out, tau, overrides):
         hold = {"type": "hold", "tau_start": 0.0, "tau_end": tau, "delta_start_deg": delta}
         schedule = ["schedule.preset=custom", f"schedule.segments={json.dumps([hold])}"]
     for s in ["motion.coupling=fixed", f"motion.phi0_deg={phi}", "steady.max_cycles=1",
-              f"steady.restart={start}", f"time.tau_end={tau}",
+              f"steady.restart={start}", f"time.tau_end={tau}", "time.inner_cl_change=0",
               "output.snapshot_tau=[]"] + schedule + overrides:
         cmd += ["--set", s]
     log_file = os.path.normpath(out) + ".log"

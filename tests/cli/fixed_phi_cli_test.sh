@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # scripts/fixed_phi.py on the tiny grid: a converged steady point flown in time at its fixed phi
 # stays where it is; with the elevons held at another deflection it moves to that deflection's
-# steady state; a second call solves nothing again. Usage: fixed_phi_cli_test.sh ROLLSIM SCRATCH
+# steady state; a second call solves nothing again; at phi 0, where C_l is zero by symmetry, the
+# inner iteration still runs to its residual rule. Usage: fixed_phi_cli_test.sh ROLLSIM SCRATCH
 set -euo pipefail
 source "$(dirname "$0")/cli_common.sh" fixed_phi "$@"
 rm -rf "$dir"/*
@@ -21,6 +22,11 @@ fly() {
     --start "$dir/steady0/solution.h5" --out "$dir/fixed$1" --tau 5
 }
 fly 0 >"$dir/fixed0.json" || fail "fixed_phi at delta 0 failed"
+"$rollsim" steady "$dir/case.json" --phi 0 --set steady.max_cycles=10 --out "$dir/symmetric" \
+  >/dev/null || fail "steady at phi 0"
+/usr/bin/python3 "$script" --rollsim "$rollsim" --case "$dir/case.json" --phi 0 \
+  --start "$dir/symmetric/solution.h5" --out "$dir/fixed_symmetric" --tau 2 \
+  >"$dir/fixed_symmetric.json" || fail "fixed_phi at phi 0 failed"
 fly 3 >"$dir/fixed3.json" || fail "fixed_phi at delta 3 failed"
 before=$(md5sum <"$dir/fixed0/history.csv")
 fly 0 >"$dir/again.json" || fail "the second call failed"
@@ -40,6 +46,9 @@ assert cl["min"] <= cl["mean"] <= cl["max"], cl
 assert abs(cl["mean"] - steady[0]) < 1e-4 * abs(steady[0]), (cl, steady)
 assert cl["max"] - cl["min"] < 1e-4 * abs(steady[0]), cl
 assert s["breakdown_port_x"] == {"mean": None, "min": None, "max": None, "share": 0.0}, s
+# At phi 0 the steps are not cut short by the C_l-change rule (C_l stays zero by symmetry).
+sym = json.load(open(f"{d}/fixed_symmetric.json"))
+assert abs(sym["Cl"]["max"]) < 1e-10 and sym["inner_cycles_mean"] > 3.0, sym
 # Held at 3 deg the elevons take C_l to the steady value at 3 deg.
 rows = list(csv.DictReader(open(f"{d}/fixed3/history.csv")))
 assert all(float(r["delta_deg"]) == 3.0 and float(r["phi_deg"]) == 6.0 for r in rows), rows
