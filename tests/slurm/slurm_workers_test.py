@@ -5,8 +5,8 @@ scratch directory of its own): scripts/slurm/workers.sbatch as an array of three
 two CPUs works a tiny study of three runs through a live server's REST API. One job is sent
 SIGTERM mid-run as at its time limit (scancel --signal=TERM --batch: the batch shell only, as
 --signal=B:TERM asks): its worker checkpoints, releases the run and the job ends COMPLETED;
-the pending job starts and resumes the run, whose history is still byte-identical to
-`rollsim run` of its stored case. Every job ends by itself once the queue is empty
+the pending job starts in its place, and one of the other two resumes the run, whose history is
+still byte-identical to `rollsim run` of its stored case. Every job ends by itself once the queue is empty
 (--exit-when-idle). The cluster is taken down whatever happens.
 
 Skipped (exit 77) where no cluster can run: not root, or slurm-wlm and munge not installed
@@ -91,7 +91,8 @@ def test_array_job(home):
     try:
         cluster.script("up")
         server = e2e.Server(home, workers=0, token=TOKEN).start()
-        study, _, _ = server.submit(e2e.vis4_study("slurm", 60, [2.0, 1.75, 1.5]))
+        # 300 steps: the workers report once a second, and the preemption must come mid-run.
+        study, _, _ = server.submit(e2e.vis4_study("slurm", 150, [2.0, 1.75, 1.5]))
         array_id = cluster.run(
             "sbatch", "--parsable", "--array=1-3", "--cpus-per-task=1",
             f"--output={home}/job-%A_%a.out", os.path.join(SCRIPTS, "slurm", "workers.sbatch"),

@@ -84,7 +84,8 @@ def test_busy(home):
     try:
         workers = {name: start_worker(home, name, args, IDLE_S)
                    for name, args in services(server, home).items()}
-        study, _, _ = server.submit(e2e.vis4_study("busy", 80, [2.0, 1.75]))
+        # 480 steps: seconds, at least twice S on a fast machine.
+        study, _, _ = server.submit(e2e.vis4_study("busy", 240, [2.0, 1.75]))
         exits = {name: wait_exit(name, process, 300) for name, (process, _) in workers.items()}
         runs = server.wait_runs(study["id"], lambda rs: all(r["state"] == "succeeded" for r in rs),
                                 timeout=10, what="both runs to succeed before the workers exit")
