@@ -108,8 +108,15 @@ add_service_scenarios(service_robustness_test bad_inputs corrupt_checkpoint conc
 add_service_scenarios(service_models_test models database_remote)
 add_service_scenarios(service_hostile_test malformed_requests named_files startup_checks)
 add_service_scenarios(service_fuzz_test fuzz_requests)
-add_service_scenarios(service_openapi_test openapi_document)
+add_service_scenarios(service_openapi_test openapi_document live_responses declared_statuses)
 add_service_scenarios(service_backup_test backup_while_running)
+# declared_statuses checks the statuses that the other service tests met (they record them): a
+# fixture, so that it runs after them, and selecting it alone runs them too.
+get_directory_property(service_tests TESTS)
+list(FILTER service_tests INCLUDE REGEX "^service\\.")
+list(REMOVE_ITEM service_tests service.declared_statuses)
+set_tests_properties(${service_tests} PROPERTIES FIXTURES_SETUP service_requests)
+set_tests_properties(service.declared_statuses PROPERTIES FIXTURES_REQUIRED service_requests)
 include(e2e/web_tests.cmake)
 add_subdirectory(docs)
 add_subdirectory(worker)

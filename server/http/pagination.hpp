@@ -4,13 +4,18 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "http/httplib.hpp"
+#include "http/route_table.hpp"
 #include "store/study_store.hpp"
 
 namespace rollsim::server {
 
 PageRequest page_of(const httplib::Request& req);
+
+// page_size and page_token, as page_of reads them.
+std::vector<QueryParameter> page_parameters();
 
 nlohmann::json page_json(const Page& p);
 

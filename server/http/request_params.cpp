@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "http/request_params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -17,6 +18,21 @@ std::int64_t id_of(const httplib::Request& req) {
 std::optional<std::string> text_param(const httplib::Request& req, const std::string& key) {
   if (!req.has_param(key.c_str())) return std::nullopt;
   return req.get_param_value(key.c_str());
+}
+
+std::optional<std::string> enum_param(const httplib::Request& req,
+                                      const std::string& key,
+                                      const std::vector<std::string>& values) {
+  const std::optional<std::string> text = text_param(req, key);
+  if (text && std::find(values.begin(), values.end(), *text) == values.end()) {
+    std::string list;
+    for (const std::string& v : values) list += (list.empty() ? "" : ", ") + v;
+    throw ApiError(400,
+                   "Invalid query parameter",
+                   key + " '" + *text + "' is not one of " + list,
+                   {{key, "one of " + list}});
+  }
+  return text;
 }
 
 std::optional<double> number_param(const httplib::Request& req, const std::string& key) {

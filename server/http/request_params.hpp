@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "http/httplib.hpp"
 
@@ -15,6 +16,10 @@ namespace rollsim::server {
 std::int64_t id_of(const httplib::Request& req);
 
 std::optional<std::string> text_param(const httplib::Request& req, const std::string& key);
+// One of `values`, else a 400 that lists them.
+std::optional<std::string> enum_param(const httplib::Request& req,
+                                      const std::string& key,
+                                      const std::vector<std::string>& values);
 // A finite number, else a 400.
 std::optional<double> number_param(const httplib::Request& req, const std::string& key);
 // An integer in [min, max], else a 400.

@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <regex>
+#include <string_view>
 
 #include "http/auth.hpp"
 #include "http/http_guard.hpp"
+#include "http/openapi_schemas.hpp"
 #include "http/problem_details.hpp"
 
 namespace rollsim::server {
@@ -23,12 +25,14 @@ std::string pattern_of(const std::string& path) {
 // Refuses query parameters the route does not know, so that a misspelt filter is not silently
 // ignored (it would return more than was asked for).
 void check_query(const httplib::Request& req, const Route& route) {
+  const auto declared = [&route](std::string_view name) {
+    return std::any_of(route.query.begin(), route.query.end(), [name](const QueryParameter& q) {
+      return q.name == name;
+    });
+  };
   for (const auto& [key, value] : req.params) {
-    const bool known = std::find(route.query.begin(), route.query.end(), key) != route.query.end();
-    const bool parameter =
-        key.rfind("param.", 0) == 0 &&
-        std::find(route.query.begin(), route.query.end(), "param.*") != route.query.end();
-    if (!known && !parameter) {
+    const bool parameter = key.rfind("param.", 0) == 0 && declared("param");
+    if (!declared(key) && !parameter) {
       throw ApiError(400,
                      "Unknown query parameter",
                      "'" + key + "' is not a parameter of " + route.method + " " + route.path,
@@ -102,40 +106,69 @@ httplib::Server::HandlerResponse guard(const httplib::Request& req,
 }  // namespace
 
 json openapi(const RouteTable& routes, const ServerOptions& options) {
+  const bool token = !options.token.empty();
   json paths = json::object();
   for (const Route& r : routes) {
-    json op = {
-        {"summary", r.summary},
-        {"responses",
-         {{"200", {{"description", "OK"}}},
-          {"4XX",
-           {{"description", "Problem details (RFC 9457)"},
-            {"content", {{"application/problem+json", {{"schema", {{"type", "object"}}}}}}}}}}}};
+    json op = r.openapi;
+    op["summary"] = r.summary;
+    std::string method = r.method;
+    std::transform(method.begin(), method.end(), method.begin(), ::tolower);
+    // A name for a generated client's method: get_runs_id_history.
+    std::string id = method + std::regex_replace(r.path.substr(4), std::regex(R"([/{}.-]+)"), "_");
+    if (id.back() == '_') id.pop_back();
+    op["operationId"] = id;
     json parameters = json::array();
     static const std::regex kPathParameter(R"(\{([a-z_]+)\})");
     for (auto p = std::sregex_iterator(r.path.begin(), r.path.end(), kPathParameter);
          p != std::sregex_iterator();
          ++p) {
-      parameters.push_back({{"name", (*p)[1].str()},
+      const std::string name = (*p)[1].str();
+      parameters.push_back({{"name", name},
                             {"in", "path"},
                             {"required", true},
-                            {"schema", {{"type", "integer"}}}});
+                            {"schema", oas::integer(name == "id" ? 1 : 0)}});
     }
-    for (const std::string& q : r.query) {
-      parameters.push_back({{"name", q}, {"in", "query"}, {"schema", {{"type", "string"}}}});
+    for (const QueryParameter& q : r.query) {
+      json parameter = {{"name", q.name}, {"in", "query"}, {"schema", q.schema}};
+      if (!q.description.empty()) parameter["description"] = q.description;
+      if (q.name == "param") {
+        // The family param.<case path>[.op]=value as one object parameter whose members are the
+        // query's parameters (form, exploded): OpenAPI 3.1's way to say "these names", which
+        // validators check (propertyNames) and generators take as a map of strings.
+        parameter["style"] = "form";
+        parameter["explode"] = true;
+      }
+      parameters.push_back(parameter);
     }
+    for (const json& p : r.openapi.value("parameters", json::array())) parameters.push_back(p);
     if (!parameters.empty()) op["parameters"] = parameters;
-    if (r.writes && !options.token.empty())
+    json& responses = op["responses"];
+    const auto add = [&responses](const std::string& status, const json& response) {
+      if (!responses.contains(status)) responses[status] = response;
+    };
+    add("400",
+        oas::problem("Refused: a query parameter that is unknown or out of range, text that is "
+                     "not UTF-8, a bad Content-Length"));
+    if (r.path.find('{') != std::string::npos) add("404", oas::problem("No such resource"));
+    add("413", oas::problem("The body or its Content-Length is beyond the server's limit"));
+    add("500", oas::problem("An unexpected failure, logged with the answer's request_id"));
+    if (r.writes && token) {
+      json unauthorized = oas::problem("The bearer token is missing or wrong");
+      unauthorized["headers"] = {
+          {"WWW-Authenticate", {{"schema", {{"type", "string"}, {"const", "Bearer"}}}}}};
+      add("401", unauthorized);
       op["security"] = json::array({{{"bearer", json::array()}}});
-    std::string method = r.method;
-    std::transform(method.begin(), method.end(), method.begin(), ::tolower);
+    } else {
+      op["security"] = json::array();
+    }
     paths[r.path][method] = op;
   }
   return {{"openapi", "3.1.0"},
           {"info", {{"title", "rollsim study service"}, {"version", ROLLSIM_VERSION}}},
           {"paths", paths},
           {"components",
-           {{"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}}};
+           {{"schemas", oas::components()},
+            {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}}}};
 }
 
 void serve(httplib::Server& http, const RouteTable& routes, const ServerOptions& options) {

@@ -18,12 +18,23 @@
 
 namespace rollsim::server {
 
-// A route as the table holds it: the OpenAPI path template and its handler.
+// A query parameter: its name and JSON Schema for the document. The one named "param" stands
+// for the family param.<case path>[.op] (see openapi()).
+struct QueryParameter {
+  std::string name;
+  nlohmann::json schema;
+  std::string description;
+};
+
+// A route as the table holds it: the OpenAPI path template, its documentation and its handler.
 struct Route {
   std::string method;  // GET | POST | PUT (an upload)
   std::string path;    // OpenAPI template, e.g. /api/runs/{id}
   std::string summary;
-  std::vector<std::string> query;  // query parameters it accepts
+  std::vector<QueryParameter> query;  // query parameters it accepts
+  // The rest of its OpenAPI operation: "responses" (those of its own: the table adds the ones
+  // every route may give), and "requestBody" and header "parameters" when it reads them.
+  nlohmann::json openapi;
   std::function<void(const httplib::Request&, httplib::Response&)> handler;
   bool writes = false;  // needs the bearer token when one is set
   // Instead of `handler`, for a PUT whose body is a file: it reads the body itself, up to
@@ -44,7 +55,10 @@ struct RouteContext {
   QueueSettings queue() const { return {options.lease_s, options.max_attempts}; }
 };
 
-// The OpenAPI 3.1 description of `routes`; writes name the bearer scheme when there is a token.
+// The OpenAPI 3.1 description of `routes`: every operation names its security (the bearer
+// scheme for writes when there is a token, none otherwise) and has, besides its own responses,
+// those the table gives any request (400, 413, 500; 401 when it needs the token; 404 when its
+// path has an id).
 nlohmann::json openapi(const RouteTable& routes, const ServerOptions& options);
 
 // Serves `routes` on `http`, each behind the checks every request passes (valid text, a sane

@@ -24,6 +24,19 @@ import urllib.request
 
 SERVER, WORKER, ROLLSIM, SCRATCH = sys.argv[1:5]
 SELECTED = sys.argv[5:]
+# Every answer that the service tests get, one JSON line each, next to the scratch directories of
+# all the scripts: service_openapi_test.py's declared_statuses checks that the document declares
+# it. The server binary's mtime tells this build's answers from an earlier one's.
+REQUEST_LOG = os.path.join(os.path.dirname(os.path.abspath(SCRATCH)), "service_requests.log")
+
+
+def record(method, target, status):
+    line = json.dumps({"server": os.path.getmtime(SERVER), "method": method,
+                       "path": target.split("?", 1)[0], "status": status})
+    # One write of a short line in append mode: tests running at once do not mix their lines.
+    with open(REQUEST_LOG, "a") as log:
+        log.write(line + "\n")
+
 
 # The tiny grid, 0.5 tau per step: about 20 ms a step on one thread.
 SCHEDULE = {"preset": "custom", "segments": [
@@ -102,9 +115,11 @@ class Server:
         req = urllib.request.Request(self.url + path, data=data, method=method, headers=headers)
         try:
             with urllib.request.urlopen(req, timeout=30) as r:
-                return r.status, dict(r.headers), r.read()
+                answer = r.status, dict(r.headers), r.read()
         except urllib.error.HTTPError as e:
-            return e.code, dict(e.headers), e.read()
+            answer = e.code, dict(e.headers), e.read()
+        record(method, path, answer[0])
+        return answer
 
     def get(self, path):
         status, _, body = self.request("GET", path)
@@ -246,6 +261,7 @@ def test_study_lifecycle(home):
         req = urllib.request.Request(server.url + "/api/events/stream",
                                      headers={"Last-Event-ID": str(replay_from)})
         with urllib.request.urlopen(req, timeout=30) as stream:
+            record("GET", "/api/events/stream", stream.status)
             check(stream.headers["Content-Type"].startswith("text/event-stream"), "SSE type")
             seen = []
             while len(seen) < 3:

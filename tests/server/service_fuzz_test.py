@@ -105,14 +105,44 @@ def study_bodies():
     return st.one_of(structured, numbers)
 
 
+def resolved(document, schema):
+    """`schema` with a $ref into the document's components followed."""
+    while "$ref" in schema:
+        schema = document["components"]["schemas"][schema["$ref"].rsplit("/", 1)[1]]
+    return schema
+
+
+def typed_values(document, schema):
+    """Query values that the parameter's schema takes, as text: enum members, integers and
+    numbers in its bounds (and one step beyond them), digits for a pattern of digits."""
+    schema = resolved(document, schema)
+    if "enum" in schema:
+        return st.sampled_from(schema["enum"])
+    if schema.get("type") == "integer":
+        low = schema.get("minimum", -1000)
+        high = schema.get("maximum", low + 1000)
+        return st.one_of(st.integers(min_value=low, max_value=high),
+                         st.sampled_from([low - 1, high + 1])).map(str)
+    if schema.get("type") == "number":
+        low = schema.get("minimum", -1e6)
+        high = schema.get("maximum", 1e6)
+        return st.floats(min_value=low, max_value=high).map(repr)
+    if schema.get("pattern", "").startswith("^[0-9]"):
+        return st.integers(min_value=0, max_value=100).map(str)
+    return raw_text
+
+
 def operations(document):
-    """(method, path template, parameters, whether it takes a body) of every operation."""
+    """(method, path template, parameters, whether it takes a body) of every operation, each
+    query parameter with the strategy of its typed values."""
     ops = []
     for template, items in document["paths"].items():
         for method, operation in items.items():
             if template == "/api/events/stream":
                 continue  # a stream never ends; its parameters are /api/events'
-            ops.append((method.upper(), template, operation.get("parameters", []),
+            parameters = [dict(p, values=typed_values(document, p["schema"]))
+                          for p in operation.get("parameters", [])]
+            ops.append((method.upper(), template, parameters,
                         "requestBody" in operation or method in ("post", "put")))
     return ops
 
@@ -130,11 +160,15 @@ def requests(draw, ops, study_body):
             target = target.replace("{" + parameter["name"] + "}", quoted(str(draw(path_ids))))
         elif parameter["in"] == "query" and draw(st.booleans()):
             name = parameter["name"]
-            if name == "param.*":
+            if parameter.get("explode"):
+                # The family param.<case path>[.op], one object parameter in the document.
                 name = "param." + draw(st.sampled_from(["numerics.dissipation.vis4",
                                                         "schedule.bump_amplitude", "", "x.y"]))
                 name += draw(st.sampled_from(["", ".lt", ".ge", ".in", ".zz"]))
-            query.append(quoted(name) + "=" + quoted(draw(raw_text)))
+            # Two thirds of the values are of the parameter's type, so that requests also get
+            # past the parameter checks.
+            value = draw(st.one_of(parameter["values"], parameter["values"], raw_text))
+            query.append(quoted(name) + "=" + quoted(value))
     if query:
         target += "?" + "&".join(query)
     body = b""
@@ -164,6 +198,7 @@ def send(server, method, target, body, anonymous):
         connection.endheaders(body)
         answer = connection.getresponse()
         content = answer.read()
+        e2e.record(method, target, answer.status)
         return answer.status, dict(answer.headers), content, time.time() - start
     finally:
         connection.close()

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "http/json_body.hpp"
+#include "http/openapi_schemas.hpp"
 #include "http/problem_details.hpp"
 #include "http/routes/routes.hpp"
 #include "http/server_files.hpp"
@@ -13,6 +14,8 @@
 
 namespace rollsim::server {
 namespace {
+
+using json = nlohmann::json;
 
 // Letters, digits, '.', '_' and '-', not beginning with '.': no directory, no hidden file.
 bool is_plain_file_name(const std::string& name) {
@@ -31,6 +34,25 @@ void add_admin_routes(RouteTable& routes, const RouteContext& context) {
        "DATA/backups/<file>: {\"file\": a new file name} -> 201 {file, path, bytes}; 409 if the "
        "file exists",
        {},
+       {{"requestBody",
+         oas::json_body(oas::object({{"file",
+                                      [] {
+                                        json file = oas::text(1, 200);
+                                        file["pattern"] = "^[A-Za-z0-9_-][A-Za-z0-9._-]*$";
+                                        return file;
+                                      }()}},
+                                    {"file"},
+                                    true))},
+        {"responses",
+         {{"201",
+           oas::json_response("The copy, written",
+                              oas::object({{"file", {{"type", "string"}}},
+                                           {"path", {{"type", "string"}}},
+                                           {"bytes", oas::integer(0)}},
+                                          {"file", "path", "bytes"},
+                                          true))},
+          {"409", oas::problem("DATA/backups/<file> exists")},
+          {"422", oas::problem("Not a body of one plain file name")}}}},
        [context](const httplib::Request& req, httplib::Response& res) {
          const std::string file = string_member(body_object(req, {"file"}), "file", 200);
          if (!is_plain_file_name(file)) {

@@ -3,6 +3,7 @@
 // database run's points so far.
 #include <optional>
 
+#include "http/openapi_schemas.hpp"
 #include "http/problem_details.hpp"
 #include "http/request_params.hpp"
 #include "http/routes/routes.hpp"
@@ -19,20 +20,28 @@ void add_database_routes(RouteTable& routes, const RouteContext& context) {
     if (!database) throw ApiError(404, "Not found", "no database " + req.matches[1].str());
     return *database;
   };
-  routes.push_back({"GET",
-                    "/api/databases",
-                    "The aerodynamic databases that database runs have built, oldest first",
-                    {},
-                    [context](const httplib::Request&, httplib::Response& res) {
-                      auto d = context.db();
-                      send_json(res, {{"databases", DatabaseStore(*d).list()}});
-                    }});
+  routes.push_back(
+      {"GET",
+       "/api/databases",
+       "The aerodynamic databases that database runs have built, oldest first",
+       {},
+       {{"responses",
+         {{"200",
+           oas::json_response("The databases",
+                              oas::object({{"databases", oas::array(oas::ref("DatabaseSummary"))}},
+                                          {"databases"},
+                                          true))}}}},
+       [context](const httplib::Request&, httplib::Response& res) {
+         auto d = context.db();
+         send_json(res, {{"databases", DatabaseStore(*d).list()}});
+       }});
   routes.push_back(
       {"GET",
        "/api/databases/{id}",
        "One database: its level-2 table (a case's model.table; a study names it by "
        "model.database), roll damping, the static hysteresis of its sweeps and its points",
        {},
+       {{"responses", {{"200", oas::json_response("The database", oas::ref("Database"))}}}},
        [context, database_of](const httplib::Request& req, httplib::Response& res) {
          auto d = context.db();
          send_json(res, database_of(*d, req));
@@ -43,7 +52,24 @@ void add_database_routes(RouteTable& routes, const RouteContext& context) {
        "The static roll equilibria of the database's table at the elevon deflection delta_deg "
        "(default 0): the zeros of C_l + C_ldelta delta on the up, down and outward branches, with "
        "their slopes and stability",
-       {"delta_deg", "tolerance"},
+       {{"delta_deg",
+         {{"type", "number"}, {"minimum", -10}, {"maximum", 10}, {"default", 0}},
+         "The elevon deflection [deg]"},
+        {"tolerance",
+         {{"type", "number"}, {"minimum", 0}, {"default", kReportedHysteresisTolerance}},
+         "The tolerance of the hysteresis loops and equilibria, as GET /api/databases/{id} "
+         "reports them unless given"}},
+       {{"responses",
+         {{"200",
+           oas::json_response(
+               "The equilibria and hysteresis",
+               oas::object({{"database", oas::integer(1)},
+                            {"delta_deg", oas::number()},
+                            {"tolerance", oas::number()},
+                            {"hysteresis", oas::array({{"type", "object"}})},
+                            {"equilibria", oas::array({{"type", "object"}})}},
+                           {"database", "delta_deg", "tolerance", "hysteresis", "equilibria"},
+                           true))}}}},
        [context, database_of](const httplib::Request& req, httplib::Response& res) {
          auto d = context.db();
          const json database = database_of(*d, req);
@@ -73,6 +99,7 @@ void add_database_routes(RouteTable& routes, const RouteContext& context) {
       run_rows_route("/api/runs/{id}/points",
                      "A database run's steady points so far, in the order computed",
                      "points",
+                     oas::ref("DatabasePoint"),
                      context,
                      [](ResultStore& r, std::int64_t id) { return r.database_points(id); }));
 }

@@ -9,7 +9,9 @@
 #include <limits>
 #include <memory>
 #include <thread>
+#include <vector>
 
+#include "http/openapi_schemas.hpp"
 #include "http/problem_details.hpp"
 #include "http/request_params.hpp"
 #include "http/routes/routes.hpp"
@@ -28,6 +30,16 @@ std::int64_t after_of(const httplib::Request& req) {
   return int_param(req, "after", 0, std::numeric_limits<std::int64_t>::max()).value_or(0);
 }
 
+constexpr int kMaxLimit = 1000;
+constexpr int kDefaultLimit = 200;
+
+// after, study_id and run_id: the selection both the poll and the stream take.
+std::vector<QueryParameter> selection_parameters() {
+  return {{"after", oas::integer(0), "Only events with a greater id (0 unless given)"},
+          {"study_id", oas::integer(1), "Of this study only"},
+          {"run_id", oas::integer(1), "Of this run only"}};
+}
+
 }  // namespace
 
 void add_event_routes(RouteTable& routes, const RouteContext& context) {
@@ -35,10 +47,25 @@ void add_event_routes(RouteTable& routes, const RouteContext& context) {
       {"GET",
        "/api/events",
        "Events after an id (polling; the same data as the stream)",
-       {"after", "limit", "study_id", "run_id"},
+       [] {
+         std::vector<QueryParameter> query = selection_parameters();
+         json limit = oas::integer(1, kMaxLimit);
+         limit["default"] = kDefaultLimit;
+         query.push_back({"limit", limit, "At most this many events"});
+         return query;
+       }(),
+       {{"responses",
+         {{"200",
+           oas::json_response(
+               "The events, ids ascending, and the last id (after when there are none)",
+               oas::object(
+                   {{"events", oas::array(oas::ref("Event"))}, {"last_event_id", oas::integer(0)}},
+                   {"events", "last_event_id"},
+                   true))}}}},
        [context](const httplib::Request& req, httplib::Response& res) {
          const std::int64_t after = after_of(req);
-         const int limit = static_cast<int>(int_param(req, "limit", 1, 1000).value_or(200));
+         const int limit =
+             static_cast<int>(int_param(req, "limit", 1, kMaxLimit).value_or(kDefaultLimit));
          auto d = context.db();
          json items = json::array();
          std::int64_t last = after;
@@ -54,7 +81,24 @@ void add_event_routes(RouteTable& routes, const RouteContext& context) {
       {"GET",
        "/api/events/stream",
        "Server-Sent Events with id: from the event sequence; Last-Event-ID (or after) replays",
-       {"after", "study_id", "run_id"},
+       selection_parameters(),
+       {{"parameters",
+         {oas::header("Last-Event-ID",
+                      {{"type", "string"}, {"pattern", "^-?[0-9]+$"}},
+                      "The id of the last event seen, as a reconnecting EventSource sends it: "
+                      "replays from there (instead of after)",
+                      false)}},
+        {"responses",
+         {{"200",
+           {{"description",
+             "Frames 'id: <event id>', 'event: <type>', 'data: <the Event as JSON>', and a "
+             "keep-alive comment every 15 s; the stream ends when the server stops"},
+            {"headers",
+             {{"Cache-Control", {{"schema", {{"type", "string"}, {"const", "no-cache"}}}}}}},
+            {"content",
+             {{"text/event-stream",
+               {{"schema", {{"type", "string"}}}, {"x-event-data", oas::ref("Event")}}}}}}},
+          {"503", oas::problem("Too many clients stream already: poll /api/events")}}}},
        [context, streams](const httplib::Request& req, httplib::Response& res) {
          std::int64_t after = after_of(req);
          if (req.has_header("Last-Event-ID")) {

@@ -3,8 +3,10 @@
 // from its stored history.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "case/case_json.hpp"
+#include "http/openapi_schemas.hpp"
 #include "http/pagination.hpp"
 #include "http/problem_details.hpp"
 #include "http/request_params.hpp"
@@ -15,6 +17,20 @@
 #include "store/study_store.hpp"
 
 namespace rollsim::server {
+namespace {
+
+std::vector<QueryParameter> outcome_query_parameters() {
+  std::vector<QueryParameter> query = page_parameters();
+  query.push_back({"kind", oas::one_of(oas::kOutcomeKinds), "A hold or a run's end"});
+  query.push_back({"classification", oas::ref("Classification"), ""});
+  query.push_back({"branch", oas::ref("Branch"), ""});
+  query.push_back({"study_id", oas::integer(1), "Of this study only"});
+  query.push_back({"state", oas::ref("RunState"), "Of runs in this state"});
+  query.push_back(case_value_parameter());
+  return query;
+}
+
+}  // namespace
 
 void add_outcome_routes(RouteTable& routes, const RouteContext& context) {
   routes.push_back(
@@ -22,21 +38,16 @@ void add_outcome_routes(RouteTable& routes, const RouteContext& context) {
        "/api/outcomes",
        "Equilibrium outcomes across studies; filters: kind, classification, branch, study_id, "
        "state, and case values as param.<case path>[.op]=value",
-       {"page_size",
-        "page_token",
-        "kind",
-        "classification",
-        "branch",
-        "study_id",
-        "state",
-        "param.*"},
+       outcome_query_parameters(),
+       {{"responses",
+         {{"200", oas::json_response("A page of outcomes", oas::page(oas::ref("Outcome")))}}}},
        [context](const httplib::Request& req, httplib::Response& res) {
          OutcomeFilter f;
-         f.kind = text_param(req, "kind");
-         f.classification = text_param(req, "classification");
-         f.branch = text_param(req, "branch");
+         f.kind = enum_param(req, "kind", oas::kOutcomeKinds);
+         f.classification = enum_param(req, "classification", oas::kClassifications);
+         f.branch = enum_param(req, "branch", oas::kBranches);
          f.run.study_id = id_param(req, "study_id");
-         f.run.state = text_param(req, "state");
+         f.run.state = enum_param(req, "state", oas::kRunStates);
          for (ParameterFilter& p : run_filter_of(req).parameters) {
            f.run.parameters.push_back(std::move(p));
          }
@@ -46,6 +57,7 @@ void add_outcome_routes(RouteTable& routes, const RouteContext& context) {
   routes.push_back(run_rows_route("/api/runs/{id}/outcomes",
                                   "The run's equilibrium outcomes",
                                   "outcomes",
+                                  oas::ref("OutcomeRow"),
                                   context,
                                   [](ResultStore& r, std::int64_t id) { return r.outcomes(id); }));
   routes.push_back(
@@ -53,6 +65,11 @@ void add_outcome_routes(RouteTable& routes, const RouteContext& context) {
        "/api/runs/{id}/classify",
        "Recompute the run's equilibrium outcomes from its stored history",
        {},
+       {{"responses",
+         {{"200",
+           oas::json_response("The new outcomes, stored",
+                              run_rows_schema("outcomes", oas::ref("OutcomeRow")))},
+          {"409", oas::problem("The run has no history yet")}}}},
        [context](const httplib::Request& req, httplib::Response& res) {
          auto d = context.db();
          const std::optional<std::string> case_text = StudyStore(*d).case_json(id_of(req));

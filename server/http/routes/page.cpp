@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "http/openapi_schemas.hpp"
 #include "http/problem_details.hpp"
 #include "http/routes/routes.hpp"
 
@@ -44,6 +45,7 @@ void add_page_routes(RouteTable& routes, const RouteContext& context) {
                     "/api/health",
                     "Liveness and the schema version",
                     {},
+                    {{"responses", {{"200", oas::json_response("Alive", oas::ref("Health"))}}}},
                     [context](const httplib::Request&, httplib::Response& res) {
                       auto d = context.db();
                       Statement s(*d, "PRAGMA user_version");
@@ -51,20 +53,34 @@ void add_page_routes(RouteTable& routes, const RouteContext& context) {
                       send_json(res, {{"status", "ok"}, {"schema_version", s.int64(0)}});
                     }});
   // The table as a whole, routes added after this one too: it is complete before any request.
-  routes.push_back({"GET",
-                    "/api/openapi.json",
-                    "This API's OpenAPI 3.1 description",
-                    {},
-                    [&routes, context](const httplib::Request&, httplib::Response& res) {
-                      send_json(res, openapi(routes, context.options));
-                    }});
-  routes.push_back({"GET",
-                    "/api/bundled-studies",
-                    "The study files that come with rollsim",
-                    {},
-                    [context](const httplib::Request&, httplib::Response& res) {
-                      send_json(res, bundled_studies(context.options.studies_dir));
-                    }});
+  routes.push_back(
+      {"GET",
+       "/api/openapi.json",
+       "This API's OpenAPI 3.1 description",
+       {},
+       {{"responses", {{"200", oas::json_response("This document", {{"type", "object"}})}}}},
+       [&routes, context](const httplib::Request&, httplib::Response& res) {
+         send_json(res, openapi(routes, context.options));
+       }});
+  routes.push_back(
+      {"GET",
+       "/api/bundled-studies",
+       "The study files that come with rollsim",
+       {},
+       {{"responses",
+         {{"200",
+           oas::json_response(
+               "The files, by name",
+               oas::object({{"studies",
+                             oas::array(oas::object({{"file", {{"type", "string"}}},
+                                                     {"document", oas::ref("StudyDocument")}},
+                                                    {"file", "document"},
+                                                    true))}},
+                           {"studies"},
+                           true))}}}},
+       [context](const httplib::Request&, httplib::Response& res) {
+         send_json(res, bundled_studies(context.options.studies_dir));
+       }});
 }
 
 }  // namespace rollsim::server

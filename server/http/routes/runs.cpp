@@ -5,8 +5,10 @@
 
 #include <filesystem>
 #include <set>
+#include <vector>
 
 #include "case/case_json.hpp"
+#include "http/openapi_schemas.hpp"
 #include "http/pagination.hpp"
 #include "http/problem_details.hpp"
 #include "http/request_params.hpp"
@@ -21,13 +23,19 @@ namespace {
 
 using json = nlohmann::json;
 
-const std::set<std::string> kRunStates = {
-    "queued", "running", "succeeded", "failed", "cancelled", "dead"};
+constexpr std::int64_t kMaxAfterStep = 1 << 30;
 
 // A query value as JSON when it parses as a number, else the text itself ("jst").
 json value_of(const std::string& text) {
   json v = json::parse(text, nullptr, false);
   return v.is_number() || v.is_boolean() ? v : json(text);
+}
+
+// A run's outcome: its end's classification, or a database run's "database".
+std::vector<std::string> run_outcomes() {
+  std::vector<std::string> values = oas::kClassifications;
+  values.push_back("database");
+  return values;
 }
 
 std::string history_csv(const std::vector<flow::StepRecord>& rows) {
@@ -48,6 +56,14 @@ void add_snapshot_routes(RouteTable& routes, const RouteContext& context) {
        "/api/runs/{id}/snapshots",
        "The run's surface C_p snapshots, tau ascending",
        {},
+       {{"responses",
+         {{"200",
+           oas::json_response(
+               "The snapshots",
+               run_rows_schema("snapshots",
+                               oas::object({{"tau", oas::number()}, {"file", {{"type", "string"}}}},
+                                           {"tau", "file"},
+                                           true)))}}}},
        [context, snapshots_of](const httplib::Request& req, httplib::Response& res) {
          auto d = context.db();
          require_run(*d, req);
@@ -63,7 +79,15 @@ void add_snapshot_routes(RouteTable& routes, const RouteContext& context) {
        "/api/runs/{id}/surface-cp",
        "The upper-surface C_p over the planform from the run's snapshot at tau (default the "
        "latest); snapshot is null while the run has none",
-       {"tau"},
+       {{"tau", oas::number(), "The snapshot's tau (the latest unless given)"}},
+       {{"responses",
+         {{"200",
+           oas::json_response("The planform's C_p at the snapshot",
+                              oas::object({{"run_id", oas::integer(1)},
+                                           {"snapshot", oas::nullable({{"type", "object"}})}},
+                                          {"run_id", "snapshot"},
+                                          true))},
+          {"404", oas::problem("No such run, or no snapshot at this tau")}}}},
        [context, snapshots_of](const httplib::Request& req, httplib::Response& res) {
          auto d = context.db();
          require_run(*d, req);
@@ -92,15 +116,9 @@ void require_run(Db& db, const httplib::Request& req) {
 RunFilter run_filter_of(const httplib::Request& req) {
   RunFilter f;
   f.study_id = id_param(req, "study_id");
-  f.state = text_param(req, "state");
-  if (f.state && !kRunStates.count(*f.state)) {
-    throw ApiError(400,
-                   "Invalid query parameter",
-                   "state '" + *f.state + "' is not a run state",
-                   {{"state", "one of queued, running, succeeded, failed, cancelled, dead"}});
-  }
-  f.outcome = text_param(req, "outcome");
-  f.branch = text_param(req, "branch");
+  f.state = enum_param(req, "state", oas::kRunStates);
+  f.outcome = enum_param(req, "outcome", run_outcomes());
+  f.branch = enum_param(req, "branch", oas::kBranches);
   static const std::set<std::string> kOps = {"eq", "ne", "lt", "le", "gt", "ge"};
   for (const auto& [key, value] : req.params) {
     if (key.rfind("param.", 0) != 0) continue;
@@ -122,13 +140,40 @@ RunFilter run_filter_of(const httplib::Request& req) {
   return f;
 }
 
+QueryParameter case_value_parameter() {
+  return {"param",
+          {{"type", "object"},
+           {"propertyNames", {{"pattern", R"(^param\.[A-Za-z0-9_]+(\.[A-Za-z0-9_]+)*$)"}}},
+           {"additionalProperties", {{"type", "string"}}},
+           {"examples", {{{"param.numerics.dissipation.vis4.lt", "2"}}}}},
+          "Case values, each as param.<case path>[.eq|.ne|.lt|.le|.gt|.ge]=value (eq unless "
+          "given): a number, or text such as jst; lt, le, gt and ge need a finite number. A path "
+          "that is no key of a case is a 400."};
+}
+
+std::vector<QueryParameter> run_query_parameters(bool study_id) {
+  std::vector<QueryParameter> query = page_parameters();
+  if (study_id) query.push_back({"study_id", oas::integer(1), "Of this study only"});
+  query.push_back({"state", oas::ref("RunState"), ""});
+  query.push_back({"outcome", oas::one_of(run_outcomes()), "The classification of its end"});
+  query.push_back({"branch", oas::ref("Branch"), "The branch of its end"});
+  query.push_back(case_value_parameter());
+  return query;
+}
+
+nlohmann::json run_rows_schema(const std::string& key, const nlohmann::json& row) {
+  return oas::object({{"run_id", oas::integer(1)}, {key, oas::array(row)}}, {"run_id", key}, true);
+}
+
 void add_run_routes(RouteTable& routes, const RouteContext& context) {
   routes.push_back(
       {"GET",
        "/api/runs",
        "Runs across studies; filters: study_id, state, outcome, branch, and case values as "
        "param.<case path>[.eq|.ne|.lt|.le|.gt|.ge]=value",
-       {"page_size", "page_token", "study_id", "state", "outcome", "branch", "param.*"},
+       run_query_parameters(true),
+       {{"responses",
+         {{"200", oas::json_response("A page of runs", oas::page(oas::ref("RunSummary")))}}}},
        [context](const httplib::Request& req, httplib::Response& res) {
          auto d = context.db();
          send_json(res, page_json(StudyStore(*d).runs(run_filter_of(req), page_of(req))));
@@ -138,6 +183,7 @@ void add_run_routes(RouteTable& routes, const RouteContext& context) {
                     "One run: state, progress, case, attempts, and the stored steps that used "
                     "all of the case's time.inner_max_cycles",
                     {},
+                    {{"responses", {{"200", oas::json_response("The run", oas::ref("Run"))}}}},
                     [context](const httplib::Request& req, httplib::Response& res) {
                       auto d = context.db();
                       auto r = StudyStore(*d).run(id_of(req));
@@ -152,7 +198,17 @@ void add_run_routes(RouteTable& routes, const RouteContext& context) {
        "/api/runs/{id}/history",
        "The roll history: JSON columns, or ?format=csv (history.csv's layout); after_step "
        "returns only later rows",
-       {"format", "after_step"},
+       {{"format", oas::one_of({"json", "csv"}), "json unless given"},
+        {"after_step", oas::integer(-1, kMaxAfterStep), "Only the rows of later steps"}},
+       {{"responses",
+         {{"200",
+           {{"description", "The rows, steps ascending"},
+            {"content",
+             {{"application/json", {{"schema", run_rows_schema("rows", oas::ref("HistoryRow"))}}},
+              {"text/csv",
+               {{"schema",
+                 {{"type", "string"},
+                  {"description", "history.csv: a header line, then a line a step"}}}}}}}}}}}},
        [context](const httplib::Request& req, httplib::Response& res) {
          auto d = context.db();
          require_run(*d, req);
@@ -163,7 +219,7 @@ void add_run_routes(RouteTable& routes, const RouteContext& context) {
                           "format must be json or csv",
                           {{"format", "json or csv"}});
          }
-         const std::int64_t after = int_param(req, "after_step", -1, 1 << 30).value_or(-1);
+         const std::int64_t after = int_param(req, "after_step", -1, kMaxAfterStep).value_or(-1);
          std::vector<flow::StepRecord> rows = ResultStore(*d).history(id_of(req));
          std::erase_if(rows, [after](const flow::StepRecord& r) { return r.step <= after; });
          if (format == "csv") {
@@ -176,12 +232,16 @@ void add_run_routes(RouteTable& routes, const RouteContext& context) {
       run_rows_route("/api/runs/{id}/checkpoints",
                      "The run's registered checkpoints, newest first",
                      "checkpoints",
+                     oas::ref("Checkpoint"),
                      context,
                      [](ResultStore& r, std::int64_t id) { return r.checkpoints(id); }));
   routes.push_back({"POST",
                     "/api/runs/{id}/cancel",
                     "Cancel a queued or running run",
                     {},
+                    {{"responses",
+                      {{"200", oas::json_response("The run, cancelled", oas::ref("Run"))},
+                       {"409", oas::problem("The run has already ended")}}}},
                     [context](const httplib::Request& req, httplib::Response& res) {
                       auto d = context.db();
                       require_run(*d, req);
@@ -197,6 +257,9 @@ void add_run_routes(RouteTable& routes, const RouteContext& context) {
                     "/api/runs/{id}/requeue",
                     "Give a dead run a fresh set of attempts",
                     {},
+                    {{"responses",
+                      {{"200", oas::json_response("The run, queued again", oas::ref("Run"))},
+                       {"409", oas::problem("The run is not dead")}}}},
                     [context](const httplib::Request& req, httplib::Response& res) {
                       auto d = context.db();
                       require_run(*d, req);

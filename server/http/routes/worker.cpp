@@ -11,8 +11,11 @@
 #include <limits>
 #include <memory>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "http/json_body.hpp"
+#include "http/openapi_schemas.hpp"
 #include "http/problem_details.hpp"
 #include "http/request_params.hpp"
 #include "http/routes/routes.hpp"
@@ -49,6 +52,44 @@ bool attempt_ended(Db& db, const Lease& lease, std::string_view result) {
   return s.step();
 }
 
+// What a lease route answers, `done` its 204.
+json lease_responses(const std::string& done) {
+  return {{"204", oas::empty_response(done)},
+          {"409", oas::problem("The lease is lost: expired, cancelled or another worker's")},
+          {"422", oas::problem("A body member missing or of the wrong type, named")}};
+}
+
+// A lease route's operation: its body the lease token and `more` (the `required` of them too),
+// `done` its 204.
+json lease_operation(json more, std::vector<std::string> required, const std::string& done) {
+  more["lease_token"] = oas::text(1, 200);
+  required.push_back("lease_token");
+  return {{"requestBody", oas::json_body(oas::object(more, required, true))},
+          {"responses", lease_responses(done)}};
+}
+
+// An upload's operation: the file as the body, the lease and the checksum in headers; `created`
+// the schema of its 201, `refused` what its 422 means.
+json upload_operation(const std::string& what, const json& created, const std::string& refused) {
+  json responses = lease_responses("");
+  responses.erase("204");
+  responses["201"] = oas::json_response("Stored", created);
+  responses["422"] = oas::problem(refused);
+  return {{"requestBody",
+           {{"required", true},
+            {"content",
+             {{"application/octet-stream",
+               {{"schema", {{"type", "string"}, {"contentMediaType", "application/x-hdf5"}}}}}}},
+            {"description", what}}},
+          {"parameters",
+           {oas::header("X-Lease-Token", oas::text(1, 200), "The lease of the claim", true),
+            oas::header("X-Content-SHA256",
+                        {{"type", "string"}, {"pattern", "^[0-9a-f]{64}$"}},
+                        "The SHA-256 of the body, lower-case hex; a body that differs is a 422",
+                        true)}},
+          {"responses", responses}};
+}
+
 // A body member that from_json refuses is the client's mistake, named by its path.
 template <class T>
 void read_member(const json& j, T& value, const std::string& at) {
@@ -74,26 +115,53 @@ struct RunFiles {
 
 // The claim and the lease's life: heartbeat, release, fail, discard-after, complete.
 void add_lease_routes(RouteTable& routes, const RouteContext& context) {
-  routes.push_back({"GET",
-                    "/api/worker/settings",
-                    "What a remote worker needs to know of this server: its lease [s] and the "
-                    "body limits [bytes]; also checks the worker's token",
-                    {},
-                    [context](const httplib::Request&, httplib::Response& res) {
-                      const ServerOptions& o = context.options;
-                      send_json(res,
-                                {{"lease_s", o.lease_s},
-                                 {"max_attempts", o.max_attempts},
-                                 {"body_limit", o.body_limit},
-                                 {"checkpoint_limit", o.checkpoint_limit}});
-                    },
-                    true});
+  routes.push_back(
+      {"GET",
+       "/api/worker/settings",
+       "What a remote worker needs to know of this server: its lease [s] and the "
+       "body limits [bytes]; also checks the worker's token",
+       {},
+       {{"responses",
+         {{"200",
+           oas::json_response(
+               "The settings",
+               oas::object({{"lease_s", oas::number()},
+                            {"max_attempts", oas::integer(1)},
+                            {"body_limit", oas::integer(1)},
+                            {"checkpoint_limit", oas::integer(1)}},
+                           {"lease_s", "max_attempts", "body_limit", "checkpoint_limit"},
+                           true))}}}},
+       [context](const httplib::Request&, httplib::Response& res) {
+         const ServerOptions& o = context.options;
+         send_json(res,
+                   {{"lease_s", o.lease_s},
+                    {"max_attempts", o.max_attempts},
+                    {"body_limit", o.body_limit},
+                    {"checkpoint_limit", o.checkpoint_limit}});
+       },
+       true});
   routes.push_back(
       {"POST",
        "/api/worker/claim",
        "Claim the oldest queued run under a new lease: {\"worker\": name} -> the claim (200), "
        "or 204 when the queue is empty",
        {},
+       {{"requestBody",
+         oas::json_body(oas::object({{"worker", oas::text(1, 200)}}, {"worker"}, true))},
+        {"responses",
+         {{"200",
+           oas::json_response(
+               "The claim: the run and its lease",
+               oas::object({{"run_id", oas::integer(1)},
+                            {"lease_token", {{"type", "string"}}},
+                            {"case", oas::ref("Case")},
+                            {"fingerprint", {{"type", "string"}}},
+                            {"engine", {{"type", "string"}}},
+                            {"attempts", oas::integer(0)}},
+                           {"run_id", "lease_token", "case", "fingerprint", "engine", "attempts"},
+                           true))},
+          {"204", oas::empty_response("The queue is empty")},
+          {"422", oas::problem("No worker name")}}}},
        [context](const httplib::Request& req, httplib::Response& res) {
          const json body = body_object(req, {"worker"});
          const std::string worker = string_member(body, "worker", 200);
@@ -116,6 +184,7 @@ void add_lease_routes(RouteTable& routes, const RouteContext& context) {
                     "/api/runs/{id}/lease/heartbeat",
                     "Extend the lease: {\"lease_token\"} -> 204, 409 once it is lost",
                     {},
+                    lease_operation({}, {}, "Extended"),
                     [context](const httplib::Request& req, httplib::Response& res) {
                       const Lease lease = lease_of(req, body_object(req, {"lease_token"}));
                       auto d = context.db();
@@ -130,6 +199,7 @@ void add_lease_routes(RouteTable& routes, const RouteContext& context) {
        "Give the run back to the queue without spending an attempt (the worker stops): "
        "{\"lease_token\"} -> 204",
        {},
+       lease_operation({}, {}, "Released, or released before"),
        [context](const httplib::Request& req, httplib::Response& res) {
          const Lease lease = lease_of(req, body_object(req, {"lease_token"}));
          auto d = context.db();
@@ -148,6 +218,9 @@ void add_lease_routes(RouteTable& routes, const RouteContext& context) {
        "infrastructure failure: queued again or dead) | \"run\" (the run cannot run: failed), "
        "\"error\"} -> 204",
        {},
+       lease_operation({{"scope", oas::one_of({"attempt", "run"})}, {"error", oas::text(1, 4000)}},
+                       {"scope", "error"},
+                       "The attempt ended, or had ended so"),
        [context](const httplib::Request& req, httplib::Response& res) {
          const json body = body_object(req, {"lease_token", "scope", "error"});
          const Lease lease = lease_of(req, body);
@@ -174,6 +247,8 @@ void add_lease_routes(RouteTable& routes, const RouteContext& context) {
        "Discard the history and checkpoint registrations beyond the step the run resumes from: "
        "{\"lease_token\", \"step\": -1 (none) or the step} -> 204",
        {},
+       lease_operation(
+           {{"step", oas::integer(-1, std::numeric_limits<int>::max())}}, {"step"}, "Discarded"),
        [context](const httplib::Request& req, httplib::Response& res) {
          const json body = body_object(req, {"lease_token", "step"});
          const Lease lease = lease_of(req, body);
@@ -195,6 +270,9 @@ void add_lease_routes(RouteTable& routes, const RouteContext& context) {
        "The run's end: {\"lease_token\", \"outcomes\": [as in /outcomes]} -> 204; the run "
        "succeeded",
        {},
+       lease_operation({{"outcomes", oas::array(oas::ref("OutcomeRow"))}},
+                       {"outcomes"},
+                       "The run succeeded, or had"),
        [context](const httplib::Request& req, httplib::Response& res) {
          const json body = body_object(req, {"lease_token", "outcomes"});
          const Lease lease = lease_of(req, body);
@@ -230,6 +308,20 @@ void add_report_routes(RouteTable& routes, const RouteContext& context) {
        "\"points\", \"checkpoint\", \"checkpoint_steps_on_disk\", \"eta_s\"} -> 204; a retry "
        "of an applied report changes nothing and is 204 too",
        {},
+       [] {
+         json doc = lease_operation({{"rows", oas::array(oas::ref("HistoryRow"))},
+                                     {"points", oas::array(oas::ref("DatabasePoint"))},
+                                     {"checkpoint", oas::nullable(oas::ref("Checkpoint"))},
+                                     {"checkpoint_steps_on_disk",
+                                      oas::array(oas::integer(0, std::numeric_limits<int>::max()))},
+                                     {"eta_s", oas::nullable(oas::number())}},
+                                    {"rows", "checkpoint", "checkpoint_steps_on_disk", "eta_s"},
+                                    "Applied, or applied before");
+         doc["responses"]["422"] = oas::problem(
+             "A member refused, a checkpoint not uploaded, or rows that differ from the stored "
+             "ones");
+         return doc;
+       }(),
        [context, files](const httplib::Request& req, httplib::Response& res) {
          json body = body_object(
              req,
@@ -297,7 +389,16 @@ void add_report_routes(RouteTable& routes, const RouteContext& context) {
        "/api/runs/{id}/lease/checkpoint",
        "Upload the checkpoint file of ?step=N (body: its bytes; headers X-Lease-Token and "
        "X-Content-SHA256, hex) -> 201 {path}: the path its report registers",
-       {"step"},
+       {{"step", oas::integer(0, std::numeric_limits<int>::max()), "The checkpoint's step"}},
+       upload_operation("The checkpoint file",
+                        oas::object({{"run_id", oas::integer(1)},
+                                     {"step", oas::integer(0)},
+                                     {"path", {{"type", "string"}}},
+                                     {"sha256", {{"type", "string"}}},
+                                     {"bytes", oas::integer(0)}},
+                                    {"run_id", "step", "path", "sha256", "bytes"},
+                                    true),
+                        "The body's SHA-256 is not X-Content-SHA256"),
        nullptr,
        true,
        [context, files, uploads](const httplib::Request& req,
@@ -335,6 +436,13 @@ void add_report_routes(RouteTable& routes, const RouteContext& context) {
        "End a database run with its database file (body: its bytes; headers X-Lease-Token and "
        "X-Content-SHA256) -> 201 {database}: the id it is stored under",
        {},
+       upload_operation("The database file",
+                        oas::object({{"run_id", oas::integer(1)},
+                                     {"database", oas::integer(1)},
+                                     {"path", {{"type", "string"}}}},
+                                    {"run_id", "database", "path"},
+                                    true),
+                        "The body's SHA-256 is not X-Content-SHA256, or not a database"),
        nullptr,
        true,
        [context, files, uploads](const httplib::Request& req,
@@ -364,6 +472,13 @@ void add_report_routes(RouteTable& routes, const RouteContext& context) {
        "/api/runs/{id}/checkpoints/{step}/file",
        "Download a registered checkpoint file (application/x-hdf5), for a remote worker's resume",
        {},
+       {{"responses",
+         {{"200",
+           {{"description", "The file"},
+            {"content",
+             {{"application/x-hdf5",
+               {{"schema", {{"type", "string"}, {"contentMediaType", "application/x-hdf5"}}}}}}}}},
+          {"404", oas::problem("No such run, or no checkpoint file of this step")}}}},
        [context](const httplib::Request& req, httplib::Response& res) {
          auto d = context.db();
          require_run(*d, req);
