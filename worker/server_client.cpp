@@ -103,7 +103,9 @@ struct RemoteBackend::Impl {
   }
 
   // Sends `request` until it gets an answer below 500, retrying a transient failure with a
-  // doubling delay while `retry_for_s` lasts; then throws with the last failure.
+  // doubling delay while `retry_for_s` lasts; then throws with the last failure. A 429 is
+  // transient too: the server's bound on one address's connections, which workers behind one
+  // address (a NAT) share.
   Reply call(const std::string& what,
              double retry_for_s,
              const std::function<httplib::Result()>& request) {
@@ -113,7 +115,7 @@ struct RemoteBackend::Impl {
       const httplib::Result result = request();
       std::string failure;
       if (result) {
-        if (result->status < 500) return {result->status, result->body};
+        if (result->status < 500 && result->status != 429) return {result->status, result->body};
         failure = "HTTP " + std::to_string(result->status) + ": " + detail_of(result->body);
       } else {
         failure = httplib::to_string(result.error());

@@ -15,6 +15,7 @@ add_custom_command(
 add_executable(rollsim-server
   main.cpp
   auth.cpp
+  bounded_server.cpp
   http_guard.cpp
   http_service.cpp
   json_body.cpp

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "http/bounded_server.hpp"
 #include "http/route_table.hpp"
 #include "http/routes/routes.hpp"
 
@@ -16,7 +17,7 @@ struct HttpService::Impl {
   ServerOptions options;
   std::atomic<bool> stopping{false};
   RouteTable routes;
-  httplib::Server http;
+  BoundedServer http{options};
 };
 
 HttpService::HttpService(const ServerOptions& options) : impl_(std::make_unique<Impl>(options)) {
@@ -36,11 +37,7 @@ HttpService::HttpService(const ServerOptions& options) : impl_(std::make_unique<
 HttpService::~HttpService() = default;
 
 int HttpService::bind() {
-  const int port = impl_->options.port == 0
-                       ? impl_->http.bind_to_any_port(impl_->options.bind)
-                       : (impl_->http.bind_to_port(impl_->options.bind, impl_->options.port)
-                              ? impl_->options.port
-                              : -1);
+  const int port = impl_->http.bind(impl_->options.bind, impl_->options.port);
   if (port <= 0) {
     throw std::runtime_error("cannot listen on " + impl_->options.bind + ":" +
                              std::to_string(impl_->options.port));

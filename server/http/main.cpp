@@ -84,6 +84,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-event-streams", o.max_event_streams, "concurrent SSE clients")
       ->capture_default_str();
+  app.add_option("--max-connections", o.max_connections, "connections served at once (503 beyond)")
+      ->capture_default_str();
+  app.add_option("--max-connections-per-client",
+                 o.max_connections_per_client,
+                 "connections from one address at once (429 beyond)")
+      ->capture_default_str();
+  app.add_option("--header-timeout", o.header_timeout_s, "for a request's line and headers [s]")
+      ->capture_default_str();
+  app.add_option("--read-timeout", o.read_timeout_s, "the longest pause in a request body [s]")
+      ->capture_default_str();
   CLI::App* backup_command = app.add_subcommand(
       "backup", "copy the study database consistently (SQLite's online backup) to a new file");
   std::string backup_db;

@@ -276,9 +276,6 @@ void serve(httplib::Server& http, const RouteTable& routes, const ServerOptions&
     http.set_mount_point("/", options.web_dir);
   }
   http.set_payload_max_length(options.checkpoint_limit);
-  // Event streams hold their thread: the pool must outnumber them.
-  const int threads = options.max_event_streams + 8;
-  http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
 }
 
 }  // namespace rollsim::server

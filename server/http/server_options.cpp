@@ -36,6 +36,21 @@ void ServerOptions::validate() const {
   if (!(lease_s > 0.0)) throw std::invalid_argument("--lease: must be positive");
   if (max_attempts < 1) throw std::invalid_argument("--max-attempts: must be >= 1");
   if (max_event_streams < 1) throw std::invalid_argument("--max-event-streams: must be >= 1");
+  // A thread each; the event streams hold theirs, and the API must keep some beyond them.
+  if (max_connections <= max_event_streams || max_connections > 4096) {
+    throw std::invalid_argument("--max-connections: must be in (--max-event-streams, 4096]");
+  }
+  if (max_connections_per_client < 1 || max_connections_per_client > max_connections) {
+    throw std::invalid_argument("--max-connections-per-client: must be in [1, --max-connections]");
+  }
+  // A day at most: beyond, a time-out is no bound (and std::chrono's would overflow).
+  const auto timeout = [](double s) { return s > 0.0 && s <= 86400.0; };
+  if (!timeout(header_timeout_s)) {
+    throw std::invalid_argument("--header-timeout: must be in (0, 86400] s");
+  }
+  if (!timeout(read_timeout_s)) {
+    throw std::invalid_argument("--read-timeout: must be in (0, 86400] s");
+  }
   if (checkpoint_limit < body_limit) {
     throw std::invalid_argument("checkpoint_limit: must be at least body_limit");
   }

@@ -23,6 +23,10 @@ struct ServerOptions {
   int max_attempts = 3;                  // infrastructure failures before a run is dead
   std::size_t body_limit = 1 << 20;      // largest request body [bytes] but an upload's
   int max_event_streams = 16;            // concurrent SSE clients; 503 beyond
+  int max_connections = 128;             // connections served at once; 503 beyond
+  int max_connections_per_client = 32;   // from one address at once; 429 beyond
+  double header_timeout_s = 5.0;         // for a request's line and headers; then 408
+  double read_timeout_s = 10.0;          // the longest pause in a request body; then 408
   // The largest checkpoint upload [bytes]: a remote worker's files travel through the server.
   std::size_t checkpoint_limit = 1 << 30;
 

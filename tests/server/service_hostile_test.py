@@ -4,8 +4,8 @@
 would send them): invalid UTF-8 in a query, a header or a body, JSON nested 100,000 deep, bogus
 Content-Length headers, a NUL in a page path, filters that are not numbers, the bearer scheme in
 lower case. Each gets its 4xx at once, nothing is stored, and the server lives on. Then the
-files a study may name, and the start-up checks of the token and the loopback bind. Same harness and arguments as
-service_e2e_test.py.
+files a study may name, the start-up checks of the token and the loopback bind, and slow
+clients holding connections. Same harness and arguments as service_e2e_test.py.
 
 Usage: service_hostile_test.py ROLLSIM_SERVER ROLLSIM_WORKER ROLLSIM SCRATCH_DIR [TEST ...]
 """
@@ -13,10 +13,12 @@ import hashlib
 import json
 import os
 import re
+import select
 import socket
 import sqlite3
 import subprocess
 import sys
+import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -202,6 +204,17 @@ def test_startup_checks(home):
         process, url = start_server(home, "--bind", "0.0.0.0")
         check(url is None and "--bind" in process.stderr.read(),
               "a public bind without a token was not refused")
+        # The connection bounds and time-outs, each refused by name.
+        for flag, value in [("--max-connections", "16"), ("--max-connections", "5000"),
+                            ("--max-connections-per-client", "0"),
+                            ("--max-connections-per-client", "129"), ("--header-timeout", "0"),
+                            ("--read-timeout", "nan"), ("--read-timeout", "1e9")]:
+            process, url = start_server(home, flag, value)
+            if url:
+                process.terminate()
+                process.wait(timeout=30)
+            check(url is None and flag + ":" in process.stderr.read(),
+                  f"{flag} {value} was not refused by name")
         # Any address of 127.0.0.0/8 is loopback.
         process, url = start_server(home, "--bind", "127.0.0.2")
         try:
@@ -218,6 +231,172 @@ def test_startup_checks(home):
             os.environ["ROLLSIM_TOKEN"] = env_token
 
 
+class SlowClients:
+    """Connections that send a request's head a byte every half second, all driven by one
+    thread; each records the first bytes the server sent and when it closed the connection."""
+    HEAD = b"GET /api/health HTTP/1.1\r\nHost: slow\r\nX-Pad: " + b"x" * 200
+
+    def __init__(self, port):
+        self.port = port
+        self.lock = threading.Lock()
+        self.connections = []
+        self.stopping = False
+        self.thread = threading.Thread(target=self.run, daemon=True)
+        self.thread.start()
+
+    def open(self, source):
+        s = socket.socket()
+        s.bind((source, 0))
+        s.connect(("127.0.0.1", self.port))
+        s.setblocking(False)
+        c = {"socket": s, "source": source, "opened": time.time(), "sent": 0, "answer": b"",
+             "closed": None}
+        with self.lock:
+            self.connections.append(c)
+        return c
+
+    def live(self):
+        with self.lock:
+            return [c for c in self.connections if c["closed"] is None]
+
+    def run(self):
+        next_byte = time.time()
+        while not self.stopping:
+            live = self.live()
+            if not live:
+                time.sleep(0.05)
+                continue
+            readable, _, _ = select.select([c["socket"] for c in live], [], [], 0.05)
+            for c in live:
+                if c["socket"] in readable:
+                    try:
+                        data = c["socket"].recv(4096)
+                    except OSError:
+                        data = b""
+                    c["answer"] += data
+                    if not data:
+                        c["closed"] = time.time()
+            if time.time() >= next_byte:
+                next_byte += 0.5
+                for c in self.live():
+                    try:
+                        c["socket"].send(self.HEAD[c["sent"] % len(self.HEAD):][:1])
+                        c["sent"] += 1
+                    except BlockingIOError:
+                        pass
+                    except OSError:
+                        c["closed"] = c["closed"] or time.time()
+
+    def stop(self):
+        self.stopping = True
+        self.thread.join(timeout=10)
+        for c in self.connections:
+            c["socket"].close()
+
+
+def timed_get(port, path, source="127.0.0.1"):
+    """GET `path` from `source`: (status, seconds to the whole answer, answer)."""
+    start = time.time()
+    with socket.socket() as s:
+        s.settimeout(10)
+        s.bind((source, 0))
+        s.connect(("127.0.0.1", port))
+        s.sendall(b"GET " + path.encode() + b" HTTP/1.1\r\nHost: t\r\nConnection: close\r\n\r\n")
+        answer = b""
+        while chunk := s.recv(65536):
+            answer += chunk
+    check(answer.startswith(b"HTTP/1.1 "), f"GET {path} from {source}: {answer[:100]!r}")
+    return int(answer.split()[1]), time.time() - start, answer
+
+
+def status_of(c):
+    return int(c["answer"].split()[1]) if c["answer"].startswith(b"HTTP/1.1 ") else None
+
+
+def wait_for(predicate, timeout, what):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if predicate():
+            return
+        time.sleep(0.05)
+    raise e2e.Failure(f"timed out waiting for {what}")
+
+
+def test_slow_clients(home):
+    """64 slow clients from 8 addresses hold connections while /api/health and the page answer
+    within a second each; one address beyond --max-connections-per-client gets 429s, the server
+    beyond --max-connections 503s, at once; the head's time-out closes every slow connection
+    with a 408, and then everyone is served again. The bounds are the defaults."""
+    per_client, total, timeout = 32, 128, 10.0
+    try:
+        socket.socket().bind(("127.0.0.2", 0))
+    except OSError as e:
+        raise e2e.Failure(f"127.0.0.2 cannot be a source address here: {e}")
+    process, url = start_server(home, "--header-timeout", str(timeout))
+    check(url, "the server did not start")
+    port = int(url.rsplit(":", 1)[1])
+    slow = SlowClients(port)
+    try:
+        held = [slow.open(f"127.0.0.{2 + k % 8}") for k in range(64)]
+        time.sleep(1.0)
+        latencies = {"/api/health": [], "/": []}
+        for _ in range(20):
+            for path, seconds in latencies.items():
+                status, elapsed, _ = timed_get(port, path)
+                check(status == 200, f"GET {path} beside 64 slow clients: {status}")
+                seconds.append(elapsed)
+        for path, seconds in latencies.items():
+            print(f"GET {path} beside 64 slow clients: max {max(seconds):.3f} s, "
+                  f"median {sorted(seconds)[10]:.3f} s")
+            check(max(seconds) < 1.0, f"GET {path}: {max(seconds):.2f} s beside 64 slow clients")
+        check(len(slow.live()) == 64, "a slow client was closed before its time-out")
+
+        # One address: the connections beyond its bound are answered 429 at once.
+        started = time.time()
+        crowd = [slow.open("127.0.0.10") for _ in range(per_client + 4)]
+        wait_for(lambda: sum(c["closed"] is not None for c in crowd) >= 4, 3,
+                 "the connections beyond the per-client bound to be refused")
+        refused = [c for c in crowd if c["closed"] is not None]
+        check(len(refused) == 4 and all(status_of(c) == 429 for c in refused),
+              f"beyond the per-client bound: {[(status_of(c), c['answer'][:60]) for c in refused]}")
+        problem = json.loads(refused[0]["answer"].partition(b"\r\n\r\n")[2])
+        check(problem["status"] == 429 and "--max-connections-per-client" in problem["detail"],
+              f"the 429 does not say why: {problem}")
+        check(time.time() - started < 2.0, "the refusals took long")
+        status, _, _ = timed_get(port, "/api/health", "127.0.0.10")
+        check(status == 429, f"a request from the crowded address: {status}")
+        status, elapsed, _ = timed_get(port, "/api/health")
+        check(status == 200 and elapsed < 1.0, f"another address meanwhile: {status}, {elapsed:.2f} s")
+        held += [c for c in crowd if c not in refused]
+
+        # The whole server: 96 connections held, 32 more fill it, then everyone gets 503s.
+        held += [slow.open("127.0.0.11") for _ in range(total - len(held))]
+        time.sleep(0.5)
+        beyond = [slow.open("127.0.0.12") for _ in range(2)]
+        wait_for(lambda: all(c["closed"] is not None for c in beyond), 3,
+                 "the connections beyond the server's bound to be refused")
+        check(all(status_of(c) == 503 for c in beyond), f"beyond the bound: {beyond[0]['answer']!r}")
+        status, _, answer = timed_get(port, "/api/health")
+        check(status == 503 and b"--max-connections" in answer, f"a full server: {answer[:300]!r}")
+        check(len(slow.live()) == total, f"{len(slow.live())} slow connections held, not {total}")
+
+        # The head's time-out ends every slow connection with a 408.
+        wait_for(lambda: not slow.live(), timeout + 5, "the slow connections to be closed")
+        for c in held:
+            after = c["closed"] - c["opened"]
+            check(timeout - 0.5 < after < timeout + 3, f"a slow connection closed after {after:.1f} s")
+            check(status_of(c) == 408, f"a slow connection got {c['answer'][:100]!r}")
+        for source in ["127.0.0.1", "127.0.0.10", "127.0.0.12"]:
+            status, elapsed, _ = timed_get(port, "/api/health", source)
+            check(status == 200 and elapsed < 1.0, f"from {source} after: {status}, {elapsed:.2f} s")
+        check(process.poll() is None, "the server ended")
+    finally:
+        slow.stop()
+        process.terminate()
+        process.wait(timeout=30)
+
+
 if __name__ == "__main__":
     e2e.run_scenarios({"malformed_requests": test_malformed_requests,
-                       "named_files": test_named_files, "startup_checks": test_startup_checks})
+                       "named_files": test_named_files, "startup_checks": test_startup_checks,
+                       "slow_clients": test_slow_clients})
