@@ -152,6 +152,14 @@ json openapi(const RouteTable& routes, const ServerOptions& options) {
     if (r.path.find('{') != std::string::npos) add("404", oas::problem("No such resource"));
     add("413", oas::problem("The body or its Content-Length is beyond the server's limit"));
     add("500", oas::problem("An unexpected failure, logged with the answer's request_id"));
+    // The connection bounds of bounded_server answer these before any route is chosen.
+    add("408",
+        oas::problem("The request's headers or body came too slowly (--header-timeout, "
+                     "--read-timeout)"));
+    add("429",
+        oas::problem("Too many connections from this address "
+                     "(--max-connections-per-client); Retry-After: 1"));
+    add("503", oas::problem("Too many connections in all (--max-connections); Retry-After: 1"));
     if (r.writes && token) {
       json unauthorized = oas::problem("The bearer token is missing or wrong");
       unauthorized["headers"] = {
