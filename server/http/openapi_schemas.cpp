@@ -274,6 +274,7 @@ json components() {
   schemas["RunSummary"] = object(run_summary, keys_of(run_summary), true);
   const json attempt = {{"id", integer(1)},
                         {"worker", text(0, 1000)},
+                        {"slurm_job_id", nullable(integer(1))},
                         {"started_at", kTimestamp},
                         {"ended_at", nullable(kTimestamp)},
                         {"resumed_from_step", nullable(integer(0))},

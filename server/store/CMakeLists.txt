@@ -24,6 +24,7 @@ add_library(rollsim_store
   job_queue.cpp
   outcome_rows.cpp
   result_store.cpp
+  slurm_jobs.cpp
   study_store.cpp
   ${migrations_inc}
 )

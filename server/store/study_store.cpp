@@ -6,6 +6,7 @@
 
 #include "store/events.hpp"
 #include "store/json_or_null.hpp"
+#include "store/slurm_jobs.hpp"
 
 namespace rollsim::server {
 namespace {
@@ -262,6 +263,7 @@ std::optional<nlohmann::json> StudyStore::run(std::int64_t id) {
   while (a.step()) {
     attempts.push_back({{"id", a.int64(0)},
                         {"worker", a.text(1)},
+                        {"slurm_job_id", json_or_null(slurm_job_of_worker(a.text(1)))},
                         {"started_at", a.real(2)},
                         {"ended_at", json_or_null(a.opt_real(3))},
                         {"resumed_from_step", json_or_null(a.opt_int64(4))},

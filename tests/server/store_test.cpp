@@ -83,9 +83,9 @@ flow::StepRecord row(int step) {
 TEST_F(Store, MigrationsAreRecordedAndApplyOnce) {
   Statement v(db_, "PRAGMA user_version");
   ASSERT_TRUE(v.step());
-  EXPECT_EQ(v.int64(0), 3);
+  EXPECT_EQ(v.int64(0), 4);
   v.reset();
-  EXPECT_EQ(migrate(db_), 3);  // a second start changes nothing
+  EXPECT_EQ(migrate(db_), 4);  // a second start changes nothing
   Statement strict(db_, "SELECT count(*) FROM pragma_table_list WHERE strict = 1");
   ASSERT_TRUE(strict.step());
   EXPECT_GE(strict.int64(0), 9) << "every table is STRICT";
@@ -448,7 +448,7 @@ TEST_F(Store, MigratingFromVersionTwoKeepsThePointsWithTheNewCriteriaNull) {
       "breakdown_starboard_x) VALUES (1, 1, 'up', 0, -5, 0.75, 0.25, 0, 0.0625, 0.5, 0, 120, "
       "5.5, 1, 0.625, NULL), (1, 2, 'up', 0, 5, 0.75, 0.25, 0, -0.0625, 0.5, 0, 130, 5.25, 1, "
       "NULL, 0.875)");
-  EXPECT_EQ(migrate(old), 3);
+  EXPECT_EQ(migrate(old), 4);
   const std::vector<DatabasePointRow> points = ResultStore(old).database_points(1);
   ASSERT_EQ(points.size(), 2u);
   EXPECT_EQ(points[0].Cl, 0.0625);
