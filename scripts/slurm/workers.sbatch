@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# rollsim workers as a Slurm array job: each task is one rollsim-worker that claims runs from
-# rollsim-server through its REST API, and ends once the queue has been empty for a while, so
-# that no allocation is held idle. Submit it from anywhere the server is reachable from the
-# nodes, with sbatch's options on the command line where the ones below do not suit:
+# rollsim workers as Slurm jobs: each job (or task of an array job) is one rollsim-worker that
+# claims runs from rollsim-server through its REST API, and ends once the queue has been empty
+# for a while, so that no allocation is held idle. `rollsim-server --executor slurm` submits it
+# one job at a time while runs are queued; by hand, submit it as an array from anywhere the
+# server is reachable from the nodes, with sbatch's options on the command line where the ones
+# below do not suit (one job without --array):
 #
 #   ROLLSIM_SERVER=http://login1:8080 ROLLSIM_TOKEN=T ROLLSIM_WORKER=/path/to/rollsim-worker \
 #     sbatch --array=1-8 --time=12:00:00 --partition=P scripts/slurm/workers.sbatch
@@ -23,7 +25,6 @@
 # and another task or the requeued one resumes the run from that checkpoint. A task killed
 # outright loses at most one checkpoint interval: its lease runs out and the run is requeued.
 #SBATCH --job-name=rollsim-worker
-#SBATCH --array=1-4
 #SBATCH --ntasks=1
 #SBATCH --cpus-per-task=2
 #SBATCH --signal=B:TERM@120

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # rollsim-server: the REST API (the routes by resource in routes/, in one table), the page, the
-# supervisor of local workers, on the store. Headers are included as "http/...".
+# supervisor of local workers, the Slurm executor, on the store. Headers are included as
+# "http/...".
 
 # The study and case schemas travel inside the binary, for the OpenAPI document.
 file(GLOB schema_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/schema/*.schema.json)
@@ -26,6 +27,7 @@ add_executable(rollsim-server
   route_table.cpp
   routes/admin.cpp
   routes/databases.cpp
+  routes/executor.cpp
   routes/events.cpp
   routes/outcomes.cpp
   routes/page.cpp
@@ -34,6 +36,7 @@ add_executable(rollsim-server
   routes/worker.cpp
   server_files.cpp
   server_options.cpp
+  slurm_executor.cpp
   surface_snapshots.cpp
   worker_supervisor.cpp
   ${schemas_inc}

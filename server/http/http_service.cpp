@@ -31,6 +31,7 @@ HttpService::HttpService(const ServerOptions& options) : impl_(std::make_unique<
   add_database_routes(impl_->routes, context);
   add_worker_routes(impl_->routes, context);
   add_admin_routes(impl_->routes, context);
+  add_executor_routes(impl_->routes, context);
   serve(impl_->http, impl_->routes, impl_->options);
 }
 

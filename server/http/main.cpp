@@ -2,6 +2,8 @@
 // rollsim-server: wiring only. Migrates the database, serves the API and the page, supervises
 // the local workers, returns expired leases to the queue, and stops cleanly on SIGTERM/SIGINT.
 // `rollsim-server backup` copies the database consistently, the server running or not.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <csignal>
@@ -14,6 +16,7 @@
 
 #include "http/http_service.hpp"
 #include "http/server_options.hpp"
+#include "http/slurm_executor.hpp"
 #include "http/worker_supervisor.hpp"
 #include "store/backup.hpp"
 #include "store/db.hpp"
@@ -53,6 +56,20 @@ int backup(const std::string& db, const std::string& to) {
   return 1;
 }
 
+// The server's URL as the nodes reach it: this machine's name when it listens on every address.
+std::string server_url_for_nodes(const rollsim::server::ServerOptions& o, int port) {
+  if (!o.slurm.server_url.empty()) return o.slurm.server_url;
+  std::string host = o.bind;
+  if (host == "0.0.0.0" || host == "::") {
+    char name[256] = {};
+    gethostname(name, sizeof name - 1);
+    host = name;
+  } else if (host.find(':') != std::string::npos) {
+    host = "[" + host + "]";
+  }
+  return "http://" + host + ":" + std::to_string(port);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -70,7 +87,31 @@ int main(int argc, char** argv) {
       app.add_option("--data", o.data, "data directory: run directories, worker logs");
   app.add_option("--port", o.port, "TCP port (0: any free port)")->capture_default_str();
   app.add_option("--bind", o.bind, "address to listen on")->capture_default_str();
+  app.add_option("--executor", o.executor, "where workers run: local (--workers N) or slurm")
+      ->capture_default_str();
   app.add_option("--workers", o.workers, "local worker processes to supervise")
+      ->capture_default_str();
+  o.slurm.script = ROLLSIM_SOURCE_DIR "/scripts/slurm/workers.sbatch";
+  app.add_option("--slurm-partition", o.slurm.partition, "sbatch --partition of the jobs");
+  app.add_option("--slurm-account", o.slurm.account, "sbatch --account of the jobs");
+  app.add_option("--slurm-time", o.slurm.time, "sbatch --time of a job, e.g. 12:00:00");
+  app.add_option("--slurm-cpus-per-task", o.slurm.cpus_per_task, "CPUs (OpenMP threads) a job");
+  app.add_option("--slurm-mem", o.slurm.mem, "sbatch --mem of a job, e.g. 4G");
+  app.add_option("--slurm-worker", o.slurm.worker, "the rollsim-worker binary on the nodes")
+      ->capture_default_str();
+  app.add_option("--slurm-sbatch-arg", o.slurm.sbatch_args, "another sbatch option (repeatable)");
+  app.add_option("--slurm-max-jobs", o.slurm.max_jobs, "jobs pending or running at most")
+      ->capture_default_str();
+  app.add_option("--slurm-idle", o.slurm.idle_s, "a job's worker exits after this long idle [s]")
+      ->capture_default_str();
+  app.add_option("--slurm-script", o.slurm.script, "the batch script of a job")
+      ->capture_default_str();
+  app.add_option("--slurm-server-url", o.slurm.server_url, "the server's URL from the nodes");
+  app.add_option("--slurm-poll", o.slurm.poll_s, "between reconciliations with squeue [s]")
+      ->capture_default_str();
+  app.add_option("--slurm-cancel-grace",
+                 o.slurm.cancel_grace_s,
+                 "from SIGTERM to a cancelled run's job to scancel [s]")
       ->capture_default_str();
   app.add_option("--token", o.token, "bearer token for writes (or ROLLSIM_TOKEN)");
   app.add_option("--web", o.web_dir, "directory of the page served at /")->capture_default_str();
@@ -134,6 +175,13 @@ int main(int argc, char** argv) {
       command.insert(command.end(), o.worker_args.begin(), o.worker_args.end());
       workers.emplace(command, o.data + "/logs", o.workers);
     }
+    std::optional<rollsim::server::SlurmExecutor> slurm;
+    if (o.executor == "slurm") {
+      const std::string url = server_url_for_nodes(o, port);
+      std::printf("server: Slurm executor, workers reach the server at %s\n", url.c_str());
+      std::fflush(stdout);
+      slurm.emplace(o, url);
+    }
     // Runs whose worker vanished go back to the queue even when no worker is claiming.
     rollsim::server::Db db(o.db);
     rollsim::server::JobQueue queue(db, {o.lease_s, o.max_attempts});
@@ -155,6 +203,7 @@ int main(int argc, char** argv) {
     std::printf("server: stopping (signal %d)\n", static_cast<int>(g_stop_signal));
     std::fflush(stdout);
     if (workers) workers->stop();
+    if (slurm) slurm->stop();
     http.stop();
     listener.join();
     std::printf("server: stopped\n");

@@ -23,6 +23,23 @@ void ServerOptions::validate() const {
   if (data.empty()) throw std::invalid_argument("--data: must be given");
   if (port < 0 || port > 65535) throw std::invalid_argument("--port: must be in [0, 65535]");
   if (workers < 0) throw std::invalid_argument("--workers: must be >= 0");
+  if (executor != "local" && executor != "slurm") {
+    throw std::invalid_argument("--executor: must be local or slurm");
+  }
+  if (executor == "slurm") {
+    if (workers != 0) throw std::invalid_argument("--workers: only with --executor local");
+    if (slurm.cpus_per_task < 0) throw std::invalid_argument("--slurm-cpus-per-task: must be >= 0");
+    if (slurm.max_jobs < 1) throw std::invalid_argument("--slurm-max-jobs: must be >= 1");
+    if (!(slurm.idle_s > 0.0)) throw std::invalid_argument("--slurm-idle: must be positive");
+    if (!(slurm.poll_s > 0.0)) throw std::invalid_argument("--slurm-poll: must be positive");
+    if (!(slurm.cancel_grace_s >= 0.0)) {
+      throw std::invalid_argument("--slurm-cancel-grace: must be >= 0");
+    }
+    // The workers reach the server from other machines, and every write of theirs needs it.
+    if (token.empty()) {
+      throw std::invalid_argument("--executor slurm: give --token (or ROLLSIM_TOKEN)");
+    }
+  }
   // A header's value loses its outer white space on the way: such a token, a blank one above
   // all, would never match, yet would count as a token for a public bind.
   const auto space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };

@@ -8,12 +8,33 @@
 
 namespace rollsim::server {
 
+// `--executor slurm`: the workers are Slurm jobs from scripts/slurm/workers.sbatch, one worker
+// each, submitted while runs are queued. Empty strings and 0 leave sbatch's (the template's)
+// own choice.
+struct SlurmOptions {
+  std::string partition;                  // sbatch --partition
+  std::string account;                    // sbatch --account
+  std::string time;                       // sbatch --time, e.g. 12:00:00
+  int cpus_per_task = 0;                  // sbatch --cpus-per-task: the run's OpenMP threads
+  std::string mem;                        // sbatch --mem, e.g. 4G
+  std::string worker = "rollsim-worker";  // the worker binary's path on the nodes
+  std::vector<std::string> sbatch_args;   // more sbatch options, each one argument
+  int max_jobs = 8;                       // live jobs (pending or running) at most
+  double idle_s = 300.0;                  // a worker's --exit-when-idle
+  std::string script;                     // the batch script (scripts/slurm/workers.sbatch)
+  std::string server_url;                 // how the nodes reach the server ("": from --bind)
+  double poll_s = 10.0;                   // between reconciliations with squeue
+  double cancel_grace_s = 120.0;          // SIGTERM to a cancelled run's job, then scancel
+};
+
 struct ServerOptions {
   std::string db;                        // the study database (SQLite file)
   std::string data;                      // run directories and worker logs
   std::string bind = "127.0.0.1";        // a non-loopback address needs a token
   int port = 8080;                       // 0: any free port (printed at start)
+  std::string executor = "local";        // local (--workers N) | slurm
   int workers = 0;                       // local worker processes to supervise
+  SlurmOptions slurm;                    // with --executor slurm
   std::string token;                     // bearer token required for writes ("" : none)
   std::string web_dir;                   // the page served at /
   std::string studies_dir;               // the bundled studies offered by the API

@@ -11,4 +11,11 @@ if(NOT ROLLSIM_SANITIZE)
   # 77: no cluster can run on this machine (not root, or slurm-wlm and munge not installed).
   set_tests_properties(slurm.workers_array_job PROPERTIES
     TIMEOUT 300 SKIP_RETURN_CODE 77 PROCESSORS 2 LABELS slurm)
+  # The server submits the jobs itself (--executor slurm), is restarted mid-study, cancels a run.
+  add_test(NAME slurm.executor
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/slurm_executor_test.py
+            $<TARGET_FILE:rollsim-server> $<TARGET_FILE:rollsim-worker> $<TARGET_FILE:rollsim>
+            ${CMAKE_CURRENT_BINARY_DIR}/slurm_executor executor)
+  set_tests_properties(slurm.executor PROPERTIES
+    TIMEOUT 180 SKIP_RETURN_CODE 77 PROCESSORS 2 LABELS slurm)
 endif()

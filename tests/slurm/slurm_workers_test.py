@@ -45,6 +45,15 @@ class Cluster:
         check(result.returncode == 0, f"slurm-cluster {command}: {result.returncode}\n"
               f"{result.stdout}{result.stderr}")
 
+    def down(self, home):
+        """Stops the cluster, and copies its daemons' logs into `home` beside the others, for
+        the tails that a failure prints."""
+        self.script("down")
+        for log in ["slurmctld.log", "slurmd.log"]:
+            path = os.path.join(self.directory, "log", log)
+            if os.path.exists(path):
+                shutil.copy(path, home)
+
     def run(self, *command, env=None):
         result = subprocess.run(command, capture_output=True, text=True, timeout=60,
                                 env=dict(self.env, **(env or {})))
@@ -137,12 +146,7 @@ def test_array_job(home):
     finally:
         if server:
             server.stop()
-        cluster.script("down")
-        # Beside the others, for the tails that a failure prints.
-        for log in ["slurmctld.log", "slurmd.log"]:
-            path = os.path.join(cluster.directory, "log", log)
-            if os.path.exists(path):
-                shutil.copy(path, home)
+        cluster.down(home)
 
 
 def machine_can_run_a_cluster():

@@ -24,5 +24,7 @@ void add_database_routes(RouteTable& routes, const RouteContext& context);
 void add_worker_routes(RouteTable& routes, const RouteContext& context);
 // admin.cpp: the online backup of the study database.
 void add_admin_routes(RouteTable& routes, const RouteContext& context);
+// executor.cpp: where the workers run, and the Slurm jobs of --executor slurm.
+void add_executor_routes(RouteTable& routes, const RouteContext& context);
 
 }  // namespace rollsim::server
