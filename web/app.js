@@ -722,8 +722,8 @@ function runView(root, life, runId) {
   grid.querySelector('[data-quantity=breakdown]').append(breakdownNote);
   const checkpoints = table(['Step', 'τ', 'Bytes', 'SHA-256', 'Written']);
   checkpoints.node.classList.add('checkpoints');
-  const attempts = table(['Attempt', 'Worker', 'Started', 'Ended', 'Resumed from step', 'Result',
-    'Error']);
+  const attempts = table(['Attempt', 'Worker', 'Slurm job', 'Started', 'Ended', 'Resumed from step',
+    'Result', 'Error']);
   attempts.node.classList.add('attempts');
   const surfaceSelect = el('select', { id: 'snapshot-tau', disabled: true });
   const noSnapshots = 'No snapshots yet: the case writes them at output.snapshot_tau.';
@@ -876,7 +876,8 @@ function runView(root, life, runId) {
       x.step, num(x.tau, 2), x.bytes, el('code', { title: x.sha256 }, x.sha256.slice(0, 12)),
       when(x.created_at)]);
     updateRows(attempts.tbody, run.attempt_log, (a) => a.id, (a) => [
-      a.id, a.worker, when(a.started_at), when(a.ended_at), a.resumed_from_step ?? '–',
+      a.id, a.worker, a.slurm_job_id ?? '–', when(a.started_at), when(a.ended_at),
+      a.resumed_from_step ?? '–',
       stateBadge(a.result),
       a.error ? el('span', { class: 'error-text' }, a.error) : '–']);
     for (const section of timedSections) section.hidden = isDatabase(run);
