@@ -4,8 +4,9 @@
 would send them): invalid UTF-8 in a query, a header or a body, JSON nested 100,000 deep, bogus
 Content-Length headers, a NUL in a page path, filters that are not numbers, the bearer scheme in
 lower case. Each gets its 4xx at once, nothing is stored, and the server lives on. Then the
-files a study may name, the start-up checks of the token and the loopback bind, and slow
-clients holding connections. Same harness and arguments as service_e2e_test.py.
+files a study may name, the start-up checks of the token, the loopback bind and the executor's
+settings, and slow clients holding connections. Same harness and arguments as
+service_e2e_test.py.
 
 Usage: service_hostile_test.py ROLLSIM_SERVER ROLLSIM_WORKER ROLLSIM SCRATCH_DIR [TEST ...]
 """
@@ -201,6 +202,19 @@ def test_startup_checks(home):
             check(url is None and process.returncode != 0, f"{args}: the server started")
             error = process.stderr.read()
             check("--token" in error, f"{args}: the refusal does not name --token: {error!r}")
+        # The executor's settings, each refusal naming its option.
+        for args, named in [(("--executor", "pbs"), "--executor"),
+                            (("--executor", "slurm"), "--token"),
+                            (("--executor", "slurm", "--token", "t", "--workers", "2"),
+                             "--workers"),
+                            (("--executor", "slurm", "--token", "t", "--slurm-max-jobs", "0"),
+                             "--slurm-max-jobs")]:
+            process, url = start_server(home, *args)
+            if url:
+                process.terminate()
+                process.wait(timeout=30)
+            check(url is None and named in process.stderr.read(),
+                  f"{args}: not refused naming {named}")
         process, url = start_server(home, "--bind", "0.0.0.0")
         check(url is None and "--bind" in process.stderr.read(),
               "a public bind without a token was not refused")
