@@ -3,19 +3,17 @@
 # template scripts/slurm/workers.sbatch against a live server. In the release build only: what
 # it adds to the worker and service tests, which run under the sanitizers too, is the cluster
 # and the shell scripts, which they do not instrument. Its two jobs at once take both cores.
+# 77: no cluster can run on this machine (not root, or slurm-wlm and munge not installed).
+function(add_slurm_test name script scenario timeout)
+  add_test(NAME slurm.${name}
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/${script}.py
+            $<TARGET_FILE:rollsim-server> $<TARGET_FILE:rollsim-worker> $<TARGET_FILE:rollsim>
+            ${CMAKE_CURRENT_BINARY_DIR}/${script} ${scenario})
+  set_tests_properties(slurm.${name} PROPERTIES
+    TIMEOUT ${timeout} SKIP_RETURN_CODE 77 PROCESSORS 2 LABELS slurm)
+endfunction()
 if(NOT ROLLSIM_SANITIZE)
-  add_test(NAME slurm.workers_array_job
-    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/slurm_workers_test.py
-            $<TARGET_FILE:rollsim-server> $<TARGET_FILE:rollsim-worker> $<TARGET_FILE:rollsim>
-            ${CMAKE_CURRENT_BINARY_DIR}/slurm_workers array_job)
-  # 77: no cluster can run on this machine (not root, or slurm-wlm and munge not installed).
-  set_tests_properties(slurm.workers_array_job PROPERTIES
-    TIMEOUT 300 SKIP_RETURN_CODE 77 PROCESSORS 2 LABELS slurm)
+  add_slurm_test(workers_array_job slurm_workers_test array_job 300)
   # The server submits the jobs itself (--executor slurm), is restarted mid-study, cancels a run.
-  add_test(NAME slurm.executor
-    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/slurm_executor_test.py
-            $<TARGET_FILE:rollsim-server> $<TARGET_FILE:rollsim-worker> $<TARGET_FILE:rollsim>
-            ${CMAKE_CURRENT_BINARY_DIR}/slurm_executor executor)
-  set_tests_properties(slurm.executor PROPERTIES
-    TIMEOUT 180 SKIP_RETURN_CODE 77 PROCESSORS 2 LABELS slurm)
+  add_slurm_test(executor slurm_executor_test executor 180)
 endif()
