@@ -71,6 +71,10 @@ add_test(NAME cli.fixed_phi_flies_a_point_in_time
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fixed_phi_cli_test.sh $<TARGET_FILE:rollsim>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_fixed_phi)
 set_tests_properties(cli.fixed_phi_flies_a_point_in_time PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME cli.solution_from_checkpoint
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/solution_from_checkpoint_cli_test.sh $<TARGET_FILE:rollsim>
+          ${CMAKE_CURRENT_BINARY_DIR}/cli_solution_from_checkpoint)
+set_tests_properties(cli.solution_from_checkpoint PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 add_test(NAME cli.run_restart_and_checkpoints
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_test.sh $<TARGET_FILE:rollsim>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
