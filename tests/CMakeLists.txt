@@ -86,7 +86,8 @@ set_tests_properties(cli.database_files_and_resume PROPERTIES ENVIRONMENT "OMP_N
 include(server/study_tests.cmake)
 
 # The study database: queue, leases, fencing, results (each test on its own SQLite file).
-add_executable(rollsim_store_tests server/store_test.cpp server/slurm_jobs_test.cpp)
+add_executable(rollsim_store_tests server/store_test.cpp server/slurm_jobs_test.cpp
+  server/network_filesystem_test.cpp)
 target_link_libraries(rollsim_store_tests PRIVATE rollsim_store GTest::gtest_main rollsim_warnings)
 # The migrations as files, to make a database of an older schema version.
 target_compile_definitions(rollsim_store_tests

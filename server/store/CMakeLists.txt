@@ -22,6 +22,7 @@ add_library(rollsim_store
   db.cpp
   events.cpp
   job_queue.cpp
+  network_filesystem.cpp
   outcome_rows.cpp
   result_store.cpp
   slurm_jobs.cpp

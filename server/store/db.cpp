@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "store/network_filesystem.hpp"
+
 namespace rollsim::server {
 namespace {
 
@@ -25,6 +27,8 @@ const std::vector<Migration> kMigrations = {
 }  // namespace
 
 Db::Db(const std::string& path, int busy_timeout_ms) : path_(path) {
+  // Here, where the server, its workers and the backup all open it.
+  require_local_database(path);
   const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
   if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";

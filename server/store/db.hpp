@@ -16,7 +16,8 @@ namespace rollsim::server {
 
 class Db {
  public:
-  // Opens (creating) the file; throws std::runtime_error naming it.
+  // Opens (creating) the file; throws std::runtime_error naming it, std::invalid_argument if it
+  // is on a network filesystem (require_local_database).
   explicit Db(const std::string& path, int busy_timeout_ms = 10000);
   ~Db();
   Db(const Db&) = delete;
