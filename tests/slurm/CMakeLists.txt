@@ -16,4 +16,7 @@ if(NOT ROLLSIM_SANITIZE)
   add_slurm_test(workers_array_job slurm_workers_test array_job 300)
   # The server submits the jobs itself (--executor slurm), is restarted mid-study, cancels a run.
   add_slurm_test(executor slurm_executor_test executor 180)
+  # A job preempted and its run resumed by the job submitted for it; a study cancelled, the job
+  # of a stopped worker scancelled after the grace period.
+  add_slurm_test(executor_preemption slurm_executor_test preemption 180)
 endif()

@@ -122,17 +122,9 @@ def test_array_job(home):
                                       for _, s, code in ended.values()),
               f"the jobs did not all complete with exit 0: {ended}")
 
-        run = server.get(f"/api/runs/{preempted['id']}")
-        attempts = run["attempt_log"]
-        check([a["result"] for a in attempts] == ["released", "succeeded"],
-              f"the preempted run's attempts: {attempts}")
+        attempts = check_resumed(server, preempted["id"], "preempted")
         check(job_of(attempts[0]) == job and job_of(attempts[1]) != job,
               f"the run was not resumed by another job: {attempts}")
-        check(attempts[1]["resumed_from_step"] >= 30 and run["attempts"] == 0,
-              f"resumed from step {attempts[1]['resumed_from_step']}, attempts spent "
-              f"{run['attempts']}")
-        check(e2e.stored_csv(server, run["id"]) == e2e.reference_csv(run, "preempted"),
-              "after the preemption the history is not rollsim run's, byte for byte")
         for r in done:
             for a in server.get(f"/api/runs/{r['id']}")["attempt_log"]:
                 check(job_of(a) in ended, f"run {r['id']} ran outside the array: {a}")
@@ -147,6 +139,22 @@ def test_array_job(home):
         if server:
             server.stop()
         cluster.down(home)
+
+
+def check_resumed(server, run_id, name):
+    """A run preempted after its third checkpoint: released without spending an attempt, then
+    resumed from step 30 or later and succeeded, its history byte-identical to `rollsim run` of
+    its stored case (the reference's scratch directory `name`). Returns its attempts."""
+    run = server.get(f"/api/runs/{run_id}")
+    attempts = run["attempt_log"]
+    check([a["result"] for a in attempts] == ["released", "succeeded"],
+          f"the preempted run's attempts: {attempts}")
+    check(attempts[1]["resumed_from_step"] >= 30 and run["attempts"] == 0,
+          f"resumed from step {attempts[1]['resumed_from_step']}, attempts spent "
+          f"{run['attempts']}")
+    check(e2e.stored_csv(server, run_id) == e2e.reference_csv(run, name),
+          "after the preemption the history is not rollsim run's, byte for byte")
+    return attempts
 
 
 def machine_can_run_a_cluster():
