@@ -61,6 +61,7 @@ add_library(rollsim_io
   io/vtk_writer.cpp
   run/level2_run.cpp
   run/run_loop.cpp
+  run/steady_restart.cpp
 )
 target_include_directories(rollsim_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(rollsim_io

@@ -26,6 +26,7 @@ add_executable(rollsim_solver_tests
   solver/residual_smoothing_test.cpp
   solver/roe_test.cpp
   solver/state_test.cpp
+  solver/steady_restart_test.cpp
   solver/stretching_test.cpp
   solver/time_step_test.cpp
 )
@@ -111,8 +112,8 @@ endfunction()
 add_service_scenarios(service_e2e_test study_lifecycle worker_killed server_killed remote_worker)
 add_service_scenarios(service_robustness_test bad_inputs corrupt_checkpoint concurrency)
 add_service_scenarios(service_models_test models database_remote)
-add_service_scenarios(service_hostile_test malformed_requests named_files startup_checks
-                      slow_clients)
+add_service_scenarios(service_hostile_test malformed_requests named_files
+                      restart_from_stored_run startup_checks slow_clients)
 add_service_scenarios(service_fuzz_test fuzz_requests)
 add_service_scenarios(service_openapi_test openapi_document live_responses declared_statuses)
 add_service_scenarios(service_backup_test backup_while_running)

@@ -139,10 +139,18 @@ RunEnd JobRunner::run_claimed(const server::Claim& claim) {
           "worker: run %lld resumes at step %d (tau %g)\n", id, *resumed_step, resumed->tau);
       sim = run::resume_run(spec, std::move(resumed->state));
     } else {
-      sim = run::start_run(spec, {});
+      CaseSpec start = spec;
+      start.steady.restart = backend_->fetch_steady_solution(lease, spec.steady, dir);
+      sim = run::start_run(start, {});
       std::printf(
           "worker: run %lld starts (%s: %s)\n", id, spec.name.c_str(), sim->describe().c_str());
       pending = sim->state().history;
+      // The steady start, kept for later studies to start from (steady.restart_from).
+      const std::string steady = std::filesystem::absolute(dir + "/steady.h5").string();
+      if (sim->write_steady_solution(steady) &&
+          !backend_->store_steady_solution(lease, steady, io::sha256_file_hex(steady))) {
+        return RunEnd::kLeaseLost;
+      }
     }
     std::fflush(stdout);
 

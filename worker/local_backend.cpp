@@ -43,6 +43,17 @@ std::string LocalBackend::fetch_checkpoint(const server::Lease&,
   return row.path;
 }
 
+bool LocalBackend::store_steady_solution(const server::Lease& lease,
+                                         const std::string& local_path,
+                                         const std::string& sha256) {
+  return results_.store_steady_solution(lease, local_path, sha256);
+}
+std::string LocalBackend::fetch_steady_solution(const server::Lease&,
+                                                const SteadySettings& steady,
+                                                const std::string&) {
+  return steady.restart;
+}
+
 std::optional<std::int64_t> LocalBackend::complete_database(const server::Lease& lease,
                                                             const std::string& local_path,
                                                             const std::string& sha256) {

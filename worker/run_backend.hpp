@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "case/case.hpp"
 #include "store/job_queue.hpp"
 #include "store/result_store.hpp"
 
@@ -42,6 +43,18 @@ class RunBackend {
   virtual std::string fetch_checkpoint(const server::Lease& lease,
                                        const server::CheckpointRow& row,
                                        const std::string& run_dir) = 0;
+  // A run's steady start as a solution file `local_path` (just written, with this SHA-256), made
+  // the service's and registered as the run's steady solution, which later studies may start
+  // from (steady.restart_from); false once the lease is lost.
+  virtual bool store_steady_solution(const server::Lease& lease,
+                                     const std::string& local_path,
+                                     const std::string& sha256) = 0;
+  // steady.restart where this worker can read it: a stored run's steady solution
+  // (steady.restart_from) fetched into `run_dir` if it is elsewhere. Throws run::InputError if
+  // the service has no such file; the caller verifies what it reads.
+  virtual std::string fetch_steady_solution(const server::Lease& lease,
+                                            const SteadySettings& steady,
+                                            const std::string& run_dir) = 0;
   // A database run's end: the database file `local_path` (just written, with this SHA-256)
   // made the service's and registered; returns the database's id, nullopt once the lease is
   // lost.
@@ -73,6 +86,13 @@ class LocalBackend : public RunBackend {
   std::string fetch_checkpoint(const server::Lease& lease,
                                const server::CheckpointRow& row,
                                const std::string& run_dir) override;
+  bool store_steady_solution(const server::Lease& lease,
+                             const std::string& local_path,
+                             const std::string& sha256) override;
+  // The file named by steady.restart, in the server's data directory on this disk.
+  std::string fetch_steady_solution(const server::Lease& lease,
+                                    const SteadySettings& steady,
+                                    const std::string& run_dir) override;
   // The file stays where it is, as the database's.
   std::optional<std::int64_t> complete_database(const server::Lease& lease,
                                                 const std::string& local_path,

@@ -16,6 +16,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/sha256.hpp"
+#include "run/input_error.hpp"
 
 // Last: it brings <resolv.h>, whose _res macro breaks Eigen's headers if they come after it.
 #include <httplib.h>
@@ -51,6 +52,12 @@ std::string detail_of(const std::string& body) {
   }
   return body.substr(0, 300);
 }
+
+// An answer that is not the one asked for, with its status.
+struct HttpStatus : std::runtime_error {
+  HttpStatus(int code, const std::string& what) : std::runtime_error(what), status(code) {}
+  int status;
+};
 
 // True for a 2xx, false for 409 (the lease is lost); anything else throws.
 bool accepted(const std::string& what, const Reply& r) {
@@ -177,6 +184,46 @@ struct RemoteBackend::Impl {
     });
     if (!accepted(what, r)) return std::nullopt;
     return parse_answer(what, r);
+  }
+
+  // GETs `path` into `local` (written atomically once `check(temporary)` has not thrown);
+  // an answer other than 200 throws HttpStatus.
+  void download(const std::string& what,
+                const std::string& path,
+                const std::string& local,
+                const std::function<void(const std::string&)>& check) {
+    io::write_atomically(local, [&](const std::string& temporary) {
+      std::ofstream out;
+      int status = 0;
+      std::string problem;  // the body of an answer that is not the file
+      const Reply r = call(what, settings.retry_for_s, [&] {
+        out.close();
+        out.clear();
+        out.open(temporary, std::ios::binary | std::ios::trunc);
+        problem.clear();
+        return client.Get(
+            path,
+            [&](const httplib::Response& response) {
+              status = response.status;
+              return true;
+            },
+            [&](const char* data, std::size_t size) {
+              if (status != 200) {
+                problem.append(data, std::min<std::size_t>(size, 4096));
+                return true;
+              }
+              out.write(data, static_cast<std::streamsize>(size));
+              return static_cast<bool>(out);
+            });
+      });
+      out.close();
+      if (r.status != 200) {
+        throw HttpStatus(r.status,
+                         what + ": HTTP " + std::to_string(r.status) + ": " + detail_of(problem));
+      }
+      if (!out) throw std::runtime_error(temporary + ": cannot write the download");
+      check(temporary);
+    });
   }
 
   RemoteSettings settings;
@@ -307,41 +354,41 @@ std::string RemoteBackend::fetch_checkpoint(const server::Lease& lease,
   if (std::filesystem::exists(local) && io::sha256_file_hex(local) == row.sha256) return local;
   std::filesystem::create_directories(dir);
   const std::string what = "download of the checkpoint of step " + std::to_string(row.step);
-  const std::string path = run_path(lease, "/checkpoints/" + std::to_string(row.step) + "/file");
-  io::write_atomically(local, [&](const std::string& temporary) {
-    std::ofstream out;
-    int status = 0;
-    std::string problem;  // the body of an answer that is not the file
-    const Reply r = impl_->call(what, impl_->settings.retry_for_s, [&] {
-      out.close();
-      out.clear();
-      out.open(temporary, std::ios::binary | std::ios::trunc);
-      problem.clear();
-      return impl_->client.Get(
-          path,
-          [&](const httplib::Response& response) {
-            status = response.status;
-            return true;
-          },
-          [&](const char* data, std::size_t size) {
-            if (status != 200) {
-              problem.append(data, std::min<std::size_t>(size, 4096));
-              return true;
-            }
-            out.write(data, static_cast<std::streamsize>(size));
-            return static_cast<bool>(out);
-          });
-    });
-    out.close();
-    if (r.status != 200) {
-      throw std::runtime_error(what + ": HTTP " + std::to_string(r.status) + ": " +
-                               detail_of(problem));
-    }
-    if (!out) throw std::runtime_error(temporary + ": cannot write the download");
-    if (io::sha256_file_hex(temporary) != row.sha256) {
-      throw std::runtime_error(what + ": the file does not have the registered SHA-256");
-    }
-  });
+  impl_->download(
+      what,
+      run_path(lease, "/checkpoints/" + std::to_string(row.step) + "/file"),
+      local,
+      [&](const std::string& temporary) {
+        if (io::sha256_file_hex(temporary) != row.sha256) {
+          throw std::runtime_error(what + ": the file does not have the registered SHA-256");
+        }
+      });
+  return local;
+}
+
+bool RemoteBackend::store_steady_solution(const server::Lease& lease,
+                                          const std::string& local_path,
+                                          const std::string& sha256) {
+  return impl_->put_file(lease, run_path(lease, "/lease/steady"), local_path, sha256).has_value();
+}
+
+std::string RemoteBackend::fetch_steady_solution(const server::Lease&,
+                                                 const SteadySettings& steady,
+                                                 const std::string& run_dir) {
+  if (!steady.restart_from) return steady.restart;
+  const StoredRestart& from = *steady.restart_from;
+  const std::string local = (std::filesystem::path(run_dir) / "restart.h5").string();
+  if (std::filesystem::exists(local) && io::sha256_file_hex(local) == from.sha256) return local;
+  const std::string what = "download of run " + std::to_string(from.run) + "'s steady solution";
+  try {
+    impl_->download(what,
+                    "/api/runs/" + std::to_string(from.run) + "/steady/file",
+                    local,
+                    [](const std::string&) {});  // run::read_steady_restart checks its SHA-256
+  } catch (const HttpStatus& e) {
+    if (e.status != 404) throw;
+    throw run::InputError(std::string("steady.restart_from: ") + e.what());
+  }
   return local;
 }
 

@@ -58,6 +58,14 @@ class RemoteBackend : public RunBackend {
                                const server::CheckpointRow& row,
                                const std::string& run_dir) override;
   // Uploaded to the server, which reads and registers it.
+  bool store_steady_solution(const server::Lease& lease,
+                             const std::string& local_path,
+                             const std::string& sha256) override;
+  // Downloads into `run_dir`/restart.h5, unless the file there already has the recorded SHA-256.
+  std::string fetch_steady_solution(const server::Lease& lease,
+                                    const SteadySettings& steady,
+                                    const std::string& run_dir) override;
+  // Uploaded to the server, which reads and registers it.
   std::optional<std::int64_t> complete_database(const server::Lease& lease,
                                                 const std::string& local_path,
                                                 const std::string& sha256) override;

@@ -26,6 +26,7 @@ add_library(rollsim_store
   outcome_rows.cpp
   result_store.cpp
   slurm_jobs.cpp
+  steady_solutions.cpp
   study_store.cpp
   ${migrations_inc}
 )

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iterator>
 #include <limits>
 #include <string_view>
@@ -179,6 +180,10 @@ bool ResultStore::discard_after(const Lease& lease, int step) {
   c.bind(1, lease.run_id).bind(2, step).run();
   Statement p(db_, "DELETE FROM database_points WHERE run_id = ? AND item > ?");
   p.bind(1, lease.run_id).bind(2, step).run();
+  if (step < 0) {
+    Statement s(db_, "DELETE FROM steady_solutions WHERE run_id = ?");
+    s.bind(1, lease.run_id).run();
+  }
   Statement r(db_,
               "UPDATE runs SET step = coalesce((SELECT max(step) FROM history WHERE run_id = ?1), "
               "0), tau = coalesce((SELECT tau FROM history WHERE run_id = ?1 ORDER BY step DESC "
@@ -469,6 +474,28 @@ std::vector<flow::StepRecord> ResultStore::history(std::int64_t run_id) {
   std::vector<flow::StepRecord> out;
   while (s.step()) out.push_back(read_step_record(s));
   return out;
+}
+
+bool ResultStore::store_steady_solution(const Lease& lease,
+                                        const std::string& path,
+                                        const std::string& sha256) {
+  const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(path));
+  Transaction t(db_);
+  if (!lease_holds(db_, lease)) return false;
+  Statement s(db_,
+              "INSERT INTO steady_solutions (run_id, path, sha256, bytes, created_at) "
+              "VALUES (?,?,?,?,?) ON CONFLICT (run_id) DO UPDATE SET path = excluded.path, "
+              "sha256 = excluded.sha256, bytes = excluded.bytes, created_at = excluded.created_at");
+  s.bind(1, lease.run_id).bind(2, path).bind(3, sha256).bind(4, bytes).bind(5, now_s()).run();
+  t.commit();
+  return true;
+}
+
+std::optional<SteadySolutionRow> ResultStore::steady_solution(std::int64_t run_id) {
+  Statement s(db_, "SELECT path, sha256, bytes, created_at FROM steady_solutions WHERE run_id = ?");
+  s.bind(1, run_id);
+  if (!s.step()) return std::nullopt;
+  return SteadySolutionRow{s.text(0), s.text(1), s.int64(2), s.real(3)};
 }
 
 std::vector<CheckpointRow> ResultStore::checkpoints(std::int64_t run_id) {

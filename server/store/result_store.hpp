@@ -29,6 +29,14 @@ struct CheckpointRow {
   double created_at = 0.0;
 };
 
+// A run's steady start as a solution file (steady.restart_from names it by the run's id).
+struct SteadySolutionRow {
+  std::string path;
+  std::string sha256;
+  std::int64_t bytes = 0;
+  double created_at = 0.0;
+};
+
 struct OutcomeRow {
   std::string kind;  // "hold" | "end"
   std::optional<int> segment;
@@ -92,7 +100,8 @@ class ResultStore {
   explicit ResultStore(Db& db) : db_(db) {}
 
   // Discards the history beyond `step` and the registrations of checkpoints beyond it (a resumed
-  // run recomputes them). False if the lease is gone.
+  // run recomputes them), and for a start afresh (step -1) its steady solution's. False if the
+  // lease is gone.
   bool discard_after(const Lease& lease, int step);
   // Rows, checkpoint registration, progress and the lease's extension in one transaction.
   bool report(const Lease& lease, const ProgressReport& report, double lease_s);
@@ -101,6 +110,11 @@ class ResultStore {
   // are, as is an identical checkpoint registration, so a replay only extends the lease and
   // adds no event; a row stored with other values throws HistoryConflict.
   bool report_retryable(const Lease& lease, const ProgressReport& report, double lease_s);
+  // Registers the steady solution file `path` (with this SHA-256) of the lease's run, replacing
+  // any earlier one. False if the lease is gone.
+  bool store_steady_solution(const Lease& lease,
+                             const std::string& path,
+                             const std::string& sha256);
   // The run's end: outcomes (replacing any earlier), `succeeded`, the lease ended.
   bool complete(const Lease& lease, const std::vector<OutcomeRow>& outcomes);
   // A database run's end: the database in its HDF5 file `path` (with this SHA-256) registered
@@ -117,6 +131,7 @@ class ResultStore {
   // Newest first.
   std::vector<CheckpointRow> checkpoints(std::int64_t run_id);
   std::vector<OutcomeRow> outcomes(std::int64_t run_id);
+  std::optional<SteadySolutionRow> steady_solution(std::int64_t run_id);
   std::vector<DatabasePointRow> database_points(std::int64_t run_id);
 
  private:

@@ -713,10 +713,48 @@ std::optional<FieldProblem> check_given_table(const json& case_json, const Datab
   return std::nullopt;
 }
 
+// steady.restart_from resolved into the stored run's file (steady.restart) and its SHA-256: the
+// record the run keeps of what it starts from. The path is the server's, never the study's.
+// Throws std::invalid_argument naming the key.
+void resolve_restart(CaseSpec& spec, const SteadySolutions& steady) {
+  if (!spec.steady.restart_from) return;
+  StoredRestart& from = *spec.steady.restart_from;
+  const std::string run = "run " + std::to_string(from.run);
+  const auto refuse = [](const std::string& detail) {
+    throw std::invalid_argument("steady.restart_from: " + detail);
+  };
+  if (!spec.steady.restart.empty()) {
+    throw std::invalid_argument(
+        "steady.restart: give steady.restart_from or steady.restart, not both");
+  }
+  if (spec.model.engine != EngineKind::kLevel3) {
+    refuse("a " + std::string(engine_name(spec.model.engine)) +
+           " run has no steady start (model.engine)");
+  }
+  if (!steady) refuse("there are no stored runs here to start from");
+  StoredSteady stored;
+  try {
+    stored = steady(from.run);
+  } catch (const std::invalid_argument& e) {
+    refuse(e.what());
+  }
+  const json grid = to_json(spec)["grid"];
+  if (stored.grid != grid) {
+    refuse(run + " is on another grid, " + stored.grid.dump() + ", not " + grid.dump());
+  }
+  if (!from.sha256.empty() && from.sha256 != stored.sha256) {
+    throw std::invalid_argument("steady.restart_from.sha256: is not that of " + run +
+                                "'s steady solution, " + stored.sha256);
+  }
+  spec.steady.restart = stored.path;
+  from.sha256 = stored.sha256;
+}
+
 std::vector<ExpandedRun> expand_points(const std::vector<Point>& points,
                                        const std::vector<Variable>& vars,
                                        const json& resolved_base,
                                        const DatabaseTables& tables,
+                                       const SteadySolutions& steady,
                                        Problems& problems) {
   std::vector<ExpandedRun> runs;
   std::map<std::string, int> run_of_fingerprint;
@@ -730,7 +768,8 @@ std::vector<ExpandedRun> expand_points(const std::vector<Point>& points,
     int steps = 0;
     try {
       fill_table(case_json, tables);  // a variable may name another database
-      const CaseSpec spec = parse_case(case_json);
+      CaseSpec spec = parse_case(case_json);
+      resolve_restart(spec, steady);  // ... or another run to start from
       steps = steps_of(spec);
       case_json = to_json(spec);
     } catch (const std::invalid_argument& e) {
@@ -818,12 +857,21 @@ std::string case_fingerprint_sha256(const nlohmann::json& resolved_case) {
   return run_fingerprint(parse_case(resolved_case));
 }
 
-Study expand_study(const nlohmann::json& document, const DatabaseTables& tables) {
+Study expand_study(const nlohmann::json& document,
+                   const DatabaseTables& tables,
+                   const SteadySolutions& steady_solutions) {
   Problems problems;
   if (!document.is_object()) {
     problems.add("", "expected a study object, got " + shown(document));
     problems.throw_if_any();
   }
+  // Each run of a study may start from the same stored run: its file is read once.
+  std::map<int, StoredSteady> seen;
+  const SteadySolutions steady = !steady_solutions ? SteadySolutions() : [&](int id) {
+    auto it = seen.find(id);
+    if (it == seen.end()) it = seen.emplace(id, steady_solutions(id)).first;
+    return it->second;
+  };
   Study study;
   check_keys(document, "", kStudyKeys, problems);
   check_required(document, "", kRequiredStudyKeys, problems);
@@ -837,7 +885,10 @@ Study expand_study(const nlohmann::json& document, const DatabaseTables& tables)
         problems.add(p->path, p->detail);
       }
       fill_table(given, tables);
-      base = to_json(parse_case(given));
+      const CaseSpec parsed = parse_case(given);
+      CaseSpec resolved = parsed;
+      resolve_restart(resolved, steady);  // each run resolves its own, which a variable may set
+      base = to_json(parsed);
     } catch (const std::invalid_argument& e) {
       const FieldProblem problem = case_problem(e.what());
       problems.add(problem.path, problem.detail);
@@ -890,7 +941,7 @@ Study expand_study(const nlohmann::json& document, const DatabaseTables& tables)
   } else {
     points = {Point{{}, "case"}};
   }
-  study.runs = expand_points(points, vars, resolved_base, tables, problems);
+  study.runs = expand_points(points, vars, resolved_base, tables, steady, problems);
   problems.throw_if_any();
   for (const ExpandedRun& run : study.runs) {
     if (study.engine.find(run.engine) == std::string::npos) {
@@ -903,14 +954,16 @@ Study expand_study(const nlohmann::json& document, const DatabaseTables& tables)
   return study;
 }
 
-Study expand_study_text(std::string_view text, const DatabaseTables& tables) {
+Study expand_study_text(std::string_view text,
+                        const DatabaseTables& tables,
+                        const SteadySolutions& steady) {
   json document;
   try {
     document = parse_json_text(text);
   } catch (const std::exception& e) {  // too deep, parse_error, or out_of_range for 1e400
     throw StudyError({FieldProblem{"", std::string("not valid JSON: ") + e.what()}});
   }
-  return expand_study(document, tables);
+  return expand_study(document, tables, steady);
 }
 
 }  // namespace rollsim::server

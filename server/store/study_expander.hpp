@@ -95,13 +95,29 @@ struct Study {
 // The table (model.table's JSON) of stored database `id`, nullopt if there is none.
 using DatabaseTables = std::function<std::optional<nlohmann::json>(int id)>;
 
+// A stored run's steady solution, as a case's steady.restart_from is resolved into.
+struct StoredSteady {
+  std::string path;     // the file, in the server's data directory
+  std::string sha256;   // its registered SHA-256, which it has
+  nlohmann::json grid;  // the run's resolved case's grid object
+};
+
+// The steady solution of stored run `id`; throws std::invalid_argument saying why there is none
+// to start from ("run 7 has not succeeded: it is running").
+using SteadySolutions = std::function<StoredSteady(int id)>;
+
 // Checks the whole document and expands it; throws StudyError naming every problem found, so a
-// study is either expanded entirely or refused. `tables` resolves model.database (without it,
-// a case that names a database is refused).
-Study expand_study(const nlohmann::json& document, const DatabaseTables& tables = {});
+// study is either expanded entirely or refused. `tables` resolves model.database into its table,
+// `steady` steady.restart_from into the file (steady.restart) and its SHA-256; without one, a
+// case that names such a thing is refused.
+Study expand_study(const nlohmann::json& document,
+                   const DatabaseTables& tables = {},
+                   const SteadySolutions& steady = {});
 
 // The same from text; text that is not JSON is one problem with path "" and the parser's message.
-Study expand_study_text(std::string_view text, const DatabaseTables& tables = {});
+Study expand_study_text(std::string_view text,
+                        const DatabaseTables& tables = {},
+                        const SteadySolutions& steady = {});
 
 // The run's fingerprint: run_fingerprint (case/case_json.hpp: SHA-256 of the model version and
 // the canonical case without its name, output settings and tau_end), the identity its

@@ -23,6 +23,7 @@
 #include "io/grid_hdf5.hpp"
 #include "io/solution_hdf5.hpp"
 #include "io/vtk_writer.hpp"
+#include "run/steady_restart.hpp"
 
 namespace rollsim::app {
 namespace {
@@ -103,11 +104,10 @@ int run_steady(const SteadyOptions& o) {
   } else {
     solver = std::make_unique<flow::SteadySolver>(spec);
   }
-  if (!spec.steady.restart.empty()) {
-    const io::SolutionFile restart = io::read_solution_hdf5(spec.steady.restart);
-    solver->set_state(restart.U);
+  if (const std::optional<io::SolutionFile> restart = run::read_steady_restart(spec.steady)) {
+    solver->set_state(restart->U);
     std::printf(
-        "steady: restarting from %s (%ld cycles)\n", spec.steady.restart.c_str(), restart.cycles);
+        "steady: restarting from %s (%ld cycles)\n", spec.steady.restart.c_str(), restart->cycles);
   }
   const grid::CoGridTopology& t = solver->finest().block.topology;
   std::printf(

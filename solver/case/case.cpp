@@ -184,6 +184,14 @@ void validate_steady(const SteadySettings& s) {
   check("steady.delta_deg", s.delta_deg, closed_interval(-10.0, 10.0));
   check_in("steady.max_cycles", s.max_cycles, 1, 100000);
   check("steady.residual_drop", s.residual_drop, left_open_interval(0.0, 16.0));
+  if (s.restart_from) {
+    check_at_least("steady.restart_from.run", s.restart_from->run, 1);
+    const std::string& sha = s.restart_from->sha256;
+    if (!sha.empty() &&
+        (sha.size() != 64 || sha.find_first_not_of("0123456789abcdef") != std::string::npos)) {
+      fail("steady.restart_from.sha256", "'" + sha + "' is not 64 lower-case hex digits");
+    }
+  }
 }
 
 void validate_time(const TimeSettings& t) {

@@ -101,13 +101,24 @@ struct NumericsSettings {  // case key: numerics
 // converges to the same level). From the free stream the two are the same.
 enum class DropFromKind { kStart, kFreeStream };  // case values "start", "free-stream"
 
+// The stored run of the study service whose steady solution `restart` is: the service resolves
+// a study's {"run": id} into steady.restart and the file's SHA-256, so that a run says what it
+// started from and a file changed since is refused.
+struct StoredRestart {  // case key: steady.restart_from
+  int run = 0;          // the run's id, at least 1
+  std::string sha256;   // of the file, 64 lower-case hex digits; "" until resolved
+
+  bool operator==(const StoredRestart&) const = default;
+};
+
 struct SteadySettings {        // case key: steady (one steady solution)
   double phi_deg = 0.0;        // roll angle [deg], in [-90, 90]
   double delta_deg = 0.0;      // asymmetric elevon deflection [deg], in [-10, 10]
   int max_cycles = 1000;       // multigrid cycles at most
   double residual_drop = 6.0;  // stop after this many orders of density residual drop
   DropFromKind drop_from = DropFromKind::kStart;
-  std::string restart;  // HDF5 solution to start from ("" : the free stream)
+  std::string restart;                        // HDF5 solution to start from ("" : the free stream)
+  std::optional<StoredRestart> restart_from;  // what `restart` was resolved from, if stored
 
   bool operator==(const SteadySettings&) const = default;
 };

@@ -83,6 +83,11 @@ void fields(ConstOr<NumericsSettings> auto& s, auto&& field) {
   field("multigrid", s.multigrid);
 }
 
+void fields(ConstOr<StoredRestart> auto& s, auto&& field) {
+  field("run", s.run);
+  field("sha256", s.sha256);
+}
+
 void fields(ConstOr<SteadySettings> auto& s, auto&& field) {
   field("phi_deg", s.phi_deg);
   field("delta_deg", s.delta_deg);
@@ -90,6 +95,7 @@ void fields(ConstOr<SteadySettings> auto& s, auto&& field) {
   field("residual_drop", s.residual_drop);
   field("drop_from", s.drop_from);
   field("restart", s.restart);
+  field("restart_from", s.restart_from);
 }
 
 void fields(ConstOr<TimeSettings> auto& s, auto&& field) {

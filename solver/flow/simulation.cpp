@@ -149,6 +149,12 @@ Array3<Vec3> Simulation::body_nodes() const {
   return nodes;
 }
 
+Array3<Cons> Simulation::body_state() const {
+  Array3<Cons> U = state_.U;
+  for (Cons& u : U) u = rolled(u, -state_.pose.phi);
+  return U;
+}
+
 const StepRecord& Simulation::physical_step() {
   const ScopedTimer timer(costs_.step_s);
   const int step = state_.step + 1;

@@ -60,6 +60,8 @@ class Simulation {
   const grid::CoGridTopology& topology() const { return body_.topology; }
   // The nodes of the current deflection in body axes (not rolled), for surface pictures.
   Array3<Vec3> body_nodes() const;
+  // The flow at level n in body axes, the frame of a steady solution (steady.restart's).
+  Array3<Cons> body_state() const;
 
  private:
   Simulation(const CaseSpec& spec, grid::CoGrid body, SimulationState state);

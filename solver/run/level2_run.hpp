@@ -31,6 +31,7 @@ class Level2Run final : public SteppedRun {
   std::string describe() const override;
   void write_snapshot(const std::string&) const override {}
   nlohmann::json cost_figures() const override { return nlohmann::json::object(); }
+  bool write_steady_solution(const std::string&) const override { return false; }
 
  private:
   std::vector<dynamics::Sweep> branches() const;

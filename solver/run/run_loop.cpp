@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "case/case_json.hpp"
 #include "flow/forces.hpp"
 #include "flow/simulation.hpp"
 #include "io/flow_vts.hpp"
@@ -16,6 +17,7 @@
 #include "io/vtk_writer.hpp"
 #include "run/input_error.hpp"
 #include "run/level2_run.hpp"
+#include "run/steady_restart.hpp"
 
 namespace rollsim::run {
 namespace {
@@ -60,6 +62,26 @@ class Level3Run final : public SteppedRun {
     io::add_to_pvd(snapshots + "solution.pvd", {tau(), volume});
   }
 
+  bool write_steady_solution(const std::string& path) const override {
+    if (state().step != 0) {
+      throw std::logic_error("write_steady_solution: the run is at step " +
+                             std::to_string(state().step) + ", past its steady start");
+    }
+    // The steady case Simulation::start solved: the initial attitude and deflection.
+    const flow::StepRecord& start = state().history.front();
+    CaseSpec steady = spec();
+    steady.steady.phi_deg = start.phi_deg;
+    steady.steady.delta_deg = start.delta_deg;
+    io::write_solution_hdf5(path,
+                            {to_json(steady).dump(),
+                             case_fingerprint(steady),
+                             start.inner_cycles,
+                             start.inner_drop_orders,
+                             sim_.body_nodes(),
+                             sim_.body_state()});
+    return true;
+  }
+
   nlohmann::json cost_figures() const override {
     const flow::StepCosts& c = sim_.costs();
     const double cells = static_cast<double>(sim_.state().U.size());
@@ -97,12 +119,8 @@ std::unique_ptr<SteppedRun> start_run(
   switch (spec.model.engine) {
     case EngineKind::kLevel3: {
       std::optional<Array3<Cons>> steady_start;
-      if (!spec.steady.restart.empty()) {
-        try {
-          steady_start = io::read_solution_hdf5(spec.steady.restart).U;
-        } catch (const std::exception& e) {
-          throw InputError("steady.restart: " + spec.steady.restart + ": " + e.what());
-        }
+      if (std::optional<io::SolutionFile> file = read_steady_restart(spec.steady)) {
+        steady_start = std::move(file->U);
       }
       try {
         return std::make_unique<Level3Run>(

@@ -37,6 +37,9 @@ class SteppedRun {
   virtual void write_snapshot(const std::string& dir) const = 0;
   // The engine's cost figures for a run summary (per cell and step, shares), {} if none.
   virtual nlohmann::json cost_figures() const = 0;
+  // At step 0: the steady start as a solution file (io/solution_hdf5) that a later run's
+  // steady.restart may name; false, writing nothing, for an engine without a flow field.
+  virtual bool write_steady_solution(const std::string& path) const = 0;
 
   bool finished() const { return state().step >= steps_total(); }
   double tau() const { return state().step * spec().time.dtau; }

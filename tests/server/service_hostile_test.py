@@ -4,7 +4,7 @@
 would send them): invalid UTF-8 in a query, a header or a body, JSON nested 100,000 deep, bogus
 Content-Length headers, a NUL in a page path, filters that are not numbers, the bearer scheme in
 lower case. Each gets its 4xx at once, nothing is stored, and the server lives on. Then the
-files a study may name, the start-up checks of the token, the loopback bind and the executor's
+files a study may name (a stored run's steady solution by its id), the start-up checks of the token, the loopback bind and the executor's
 settings, and slow clients holding connections. Same harness and arguments as
 service_e2e_test.py.
 
@@ -159,6 +159,113 @@ def test_named_files(home):
         check(run["state"] == "failed", f"the run is {run['state']}, not failed")
         check(len(run["attempt_log"]) == 1, f"retries spent: {run['attempt_log']}")
         check("input: steady.restart: " in (run["error"] or ""), f"the reason: {run['error']}")
+    finally:
+        server.stop()
+
+
+def run_workers_until_idle(home, *remote):
+    """One worker until the queue is empty: on the server's disk (--db), or with `remote` as
+    (url, data directory) through the REST API as on another machine."""
+    if remote:
+        where = ["--server", remote[0], "--data", remote[1]]
+    else:
+        where = ["--db", os.path.join(home, "study.sqlite"), "--data", os.path.join(home, "data")]
+    subprocess.run([e2e.WORKER, *where, "--exit-when-idle", "--poll=0.2"], check=True,
+                   timeout=120, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                   env=dict(os.environ, OMP_NUM_THREADS="1"))
+
+
+def test_restart_from_stored_run(home):
+    """A study starts from a stored run's steady solution by the run's id: the server resolves it
+    in its data directory and records the file's SHA-256 in the run's case, and the history is
+    that of rollsim run with steady.restart set to the file, from a local worker and from a remote
+    one. A run that cannot be started from is a 422 naming case.steady.restart_from, storing
+    nothing; a file changed since fails the run as an input error, spending no retries."""
+    server = e2e.Server(home, workers=0).start()
+    try:
+        source = server.submit(e2e.vis4_study("source", 3, [2.0]))[0]
+        run_workers_until_idle(home)
+        src = server.get(f"/api/studies/{source['id']}/runs")["items"][0]
+        check(src["state"] == "succeeded", f"the source run is {src['state']}")
+        steady_file = os.path.join(home, "data", "runs", str(src["id"]), "steady.h5")
+        with open(steady_file, "rb") as f:
+            content = f.read()
+        sha = hashlib.sha256(content).hexdigest()
+        status, _, body = server.request("GET", f"/api/runs/{src['id']}/steady/file")
+        check(status == 200 and body == content, f"the steady solution's download: {status}")
+
+        def from_run(name, run_id, vis4=2.0, **more):
+            study = e2e.vis4_study(name, 3, [vis4])
+            study["case"]["steady"]["restart_from"] = {"run": run_id, **more}
+            return study
+
+        queued = server.submit(e2e.vis4_study("queued", 4, [2.0]))[0]
+        queued_run = server.get(f"/api/studies/{queued['id']}/runs")["items"][0]["id"]
+        e2e.expect_problem(server, "GET", f"/api/runs/{queued_run}/steady/file", 404)
+        other_grid = from_run("other grid", src["id"])
+        other_grid["case"]["grid"]["preset"] = "coarse"
+        with_path = from_run("with path", src["id"])
+        with_path["case"]["steady"]["restart"] = steady_file
+        for study, path, detail in [
+                (from_run("unknown", 999), "case.steady.restart_from", "run 999 is not a stored"),
+                (from_run("queued", queued_run), "case.steady.restart_from",
+                 f"run {queued_run} has not succeeded: it is queued"),
+                (other_grid, "case.steady.restart_from", f"run {src['id']} is on another grid"),
+                (from_run("malformed", "1"), "case.steady.restart_from.run", "expected an integer"),
+                (from_run("a file", src["id"], file="/etc/passwd"),
+                 "case.steady.restart_from.file", "unknown key"),
+                (from_run("pinned", src["id"], sha256="0" * 64),
+                 "case.steady.restart_from.sha256", "is not that of"),
+                (with_path, "case.steady.restart", "give steady.restart_from or")]:
+            before = stored_counts(server)
+            problem = e2e.expect_problem(server, "POST", "/api/studies", 422, study, path)
+            details = [e["detail"] for e in problem["errors"] if e["path"] == path]
+            check(any(d.startswith(detail) for d in details), f"{path}: {details}")
+            check(stored_counts(server) == before, f"{study['name']}: something was stored")
+
+        restarted = server.submit(from_run("restarted", src["id"], sha256=sha))[0]
+        run_workers_until_idle(home)  # the restarted study's run (and the queued one)
+        remote = server.submit(from_run("remote", src["id"], vis4=1.75))[0]
+        remote_data = os.path.join(home, "remote-data")
+        run_workers_until_idle(home, server.url, remote_data)
+        for study, name in [(restarted, "restarted"), (remote, "remote")]:
+            run = server.get(f"/api/studies/{study['id']}/runs")["items"][0]
+            full = server.get(f"/api/runs/{run['id']}")
+            check(full["state"] == "succeeded", f"{name}: {full['state']} {full['error']}")
+            steady = full["case"]["steady"]
+            check(steady["restart_from"] == {"run": src["id"], "sha256": sha},
+                  f"{name}: the case records {steady['restart_from']}")
+            check(os.path.samefile(steady["restart"], steady_file),
+                  f"{name}: resolved to {steady['restart']}")
+            # As a command-line user starts it: the file by its path.
+            cli = json.loads(json.dumps(full["case"]))
+            cli["steady"]["restart_from"] = None
+            cli["steady"]["restart"] = steady_file
+            stored = e2e.stored_csv(server, run["id"])
+            check(stored == e2e.reference_csv({"case": cli}, name),
+                  f"{name}: the history is not rollsim run's with steady.restart")
+            if name == "restarted":
+                check(stored != e2e.stored_csv(server, src["id"]),
+                      "the restarted run's history is the source's: the restart changed nothing")
+        check(os.path.exists(os.path.join(remote_data, "runs", str(run["id"]), "restart.h5")),
+              "the remote worker did not download the steady solution")
+        status, _, _ = server.request("GET", f"/api/runs/{run['id']}/steady/file")
+        check(status == 200, f"the remote worker's steady solution was not stored: {status}")
+
+        # The file changed after its study was submitted: the run fails with the reason, at once.
+        corrupt = server.submit(from_run("corrupt", src["id"], vis4=1.5))[0]
+        with open(steady_file, "r+b") as f:
+            f.seek(len(content) // 2)
+            f.write(bytes([content[len(content) // 2] ^ 0xFF]))
+        e2e.expect_problem(server, "POST", "/api/studies", 422,
+                           from_run("changed", src["id"], vis4=1.25), "case.steady.restart_from")
+        run_workers_until_idle(home)
+        run = server.get(f"/api/studies/{corrupt['id']}/runs")["items"][0]
+        run = server.get(f"/api/runs/{run['id']}")
+        check(run["state"] == "failed", f"the run is {run['state']}, not failed")
+        check(len(run["attempt_log"]) == 1, f"retries spent: {run['attempt_log']}")
+        check("input: steady.restart: " in (run["error"] or "") and "SHA-256" in run["error"],
+              f"the reason: {run['error']}")
     finally:
         server.stop()
 
@@ -412,5 +519,7 @@ def test_slow_clients(home):
 
 if __name__ == "__main__":
     e2e.run_scenarios({"malformed_requests": test_malformed_requests,
-                       "named_files": test_named_files, "startup_checks": test_startup_checks,
+                       "named_files": test_named_files,
+                       "restart_from_stored_run": test_restart_from_stored_run,
+                       "startup_checks": test_startup_checks,
                        "slow_clients": test_slow_clients})

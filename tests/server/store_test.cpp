@@ -16,11 +16,13 @@
 #include <vector>
 
 #include "../solver/scratch_files.hpp"
+#include "io/sha256.hpp"
 #include "store/backup.hpp"
 #include "store/db.hpp"
 #include "store/events.hpp"
 #include "store/job_queue.hpp"
 #include "store/result_store.hpp"
+#include "store/steady_solutions.hpp"
 #include "store/study_expander.hpp"
 #include "store/study_store.hpp"
 
@@ -83,9 +85,9 @@ flow::StepRecord row(int step) {
 TEST_F(Store, MigrationsAreRecordedAndApplyOnce) {
   Statement v(db_, "PRAGMA user_version");
   ASSERT_TRUE(v.step());
-  EXPECT_EQ(v.int64(0), 4);
+  EXPECT_EQ(v.int64(0), 5);
   v.reset();
-  EXPECT_EQ(migrate(db_), 4);  // a second start changes nothing
+  EXPECT_EQ(migrate(db_), 5);  // a second start changes nothing
   Statement strict(db_, "SELECT count(*) FROM pragma_table_list WHERE strict = 1");
   ASSERT_TRUE(strict.step());
   EXPECT_GE(strict.int64(0), 9) << "every table is STRICT";
@@ -258,6 +260,59 @@ TEST_F(Store, HistoryRowsAreStoredBitForBitAndDiscardedBeyondAResumedCheckpoint)
   dup.rows = {row(10)};
   EXPECT_THROW(results.report(next.lease, dup, 60.0), std::runtime_error) << "no doubled row";
   EXPECT_EQ(results.history(1).size(), 11u) << "the failed report changed nothing";
+}
+
+// A run's steady solution is registered under its lease (a start afresh drops it), and a study
+// starts from it only as the file in the data directory with the registered SHA-256.
+TEST_F(Store, ASteadySolutionIsFoundInTheDataDirectoryWithItsChecksum) {
+  submit_tiny();
+  JobQueue queue(db_, settings_);
+  ResultStore results(db_);
+  const std::string data = scratch_.file("data");
+  const auto refusal = [&](int run) -> std::string {
+    try {
+      steady_solution_to_start_from(db_, data, run);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(refusal(9), "run 9 is not a stored run");
+  const Claim c = *queue.claim("w1");
+  ASSERT_EQ(c.lease.run_id, 1);
+  EXPECT_EQ(refusal(1), "run 1 has not succeeded: it is running");
+  const std::string path = steady_solution_path(data, 1);
+  EXPECT_EQ(path, (std::filesystem::absolute(data) / "runs" / "1" / "steady.h5").string());
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  std::ofstream(path) << "a steady solution";
+  const std::string sha = io::sha256_file_hex(path);
+  ASSERT_TRUE(results.store_steady_solution(c.lease, path, sha));
+  ASSERT_TRUE(results.discard_after(c.lease, -1));
+  EXPECT_FALSE(results.steady_solution(1)) << "a start afresh writes it again";
+  ASSERT_TRUE(results.store_steady_solution(c.lease, path, sha));
+  ASSERT_TRUE(results.complete(c.lease, {}));
+  EXPECT_FALSE(results.store_steady_solution(c.lease, path, sha)) << "the lease has ended";
+  ASSERT_TRUE(results.steady_solution(1));
+  EXPECT_EQ(results.steady_solution(1)->bytes, 17);
+
+  const StoredSteady found = steady_solution_to_start_from(db_, data, 1);
+  EXPECT_EQ(found.path, path);
+  EXPECT_EQ(found.sha256, sha);
+  EXPECT_EQ(found.grid.at("preset"), "tiny");
+
+  const Claim d = *queue.claim("w1");
+  ASSERT_TRUE(results.complete(d.lease, {}));
+  EXPECT_EQ(refusal(2),
+            "run 2 has no stored steady solution (a level-3 run keeps its steady start)");
+  std::ofstream(path, std::ios::app) << "!";
+  EXPECT_EQ(refusal(1),
+            "run 1's steady solution file has changed since it was stored (its SHA-256)");
+  std::filesystem::remove(path);
+  EXPECT_EQ(refusal(1), "run 1's steady solution file is missing");
+  Statement elsewhere(db_, "UPDATE steady_solutions SET path = '/etc/passwd' WHERE run_id = 1");
+  elsewhere.run();
+  EXPECT_EQ(refusal(1),
+            "run 1's steady solution is registered outside this server's data directory");
 }
 
 TEST_F(Store, ABackupIsACompleteCopyThatReplacesNoFile) {
@@ -448,7 +503,7 @@ TEST_F(Store, MigratingFromVersionTwoKeepsThePointsWithTheNewCriteriaNull) {
       "breakdown_starboard_x) VALUES (1, 1, 'up', 0, -5, 0.75, 0.25, 0, 0.0625, 0.5, 0, 120, "
       "5.5, 1, 0.625, NULL), (1, 2, 'up', 0, 5, 0.75, 0.25, 0, -0.0625, 0.5, 0, 130, 5.25, 1, "
       "NULL, 0.875)");
-  EXPECT_EQ(migrate(old), 4);
+  EXPECT_EQ(migrate(old), 5);
   const std::vector<DatabasePointRow> points = ResultStore(old).database_points(1);
   ASSERT_EQ(points.size(), 2u);
   EXPECT_EQ(points[0].Cl, 0.0625);

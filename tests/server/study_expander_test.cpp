@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <set>
 #include <sstream>
@@ -32,10 +33,11 @@ std::string listed(const std::vector<FieldProblem>& problems) {
   return out.str();
 }
 
-// The problems a study is refused with; none if it expands.
-std::vector<FieldProblem> problems_of(const json& document) {
+// The problems a study is refused with (`steady` its stored runs to start from); none if it
+// expands.
+std::vector<FieldProblem> problems_of(const json& document, const SteadySolutions& steady = {}) {
   try {
-    expand_study(document);
+    expand_study(document, {}, steady);
   } catch (const StudyError& e) {
     return e.problems();
   }
@@ -45,8 +47,9 @@ std::vector<FieldProblem> problems_of(const json& document) {
 // The study is refused, and one of its problems is at `path` with a detail starting `detail`.
 ::testing::AssertionResult refused_at(const json& document,
                                       std::string_view path,
-                                      std::string_view detail = "") {
-  const std::vector<FieldProblem> problems = problems_of(document);
+                                      std::string_view detail = "",
+                                      const SteadySolutions& steady = {}) {
+  const std::vector<FieldProblem> problems = problems_of(document, steady);
   for (const FieldProblem& p : problems) {
     if (p.path == path && p.detail.starts_with(detail)) return ::testing::AssertionSuccess();
   }
@@ -152,6 +155,82 @@ TEST(StudyExpander, RefusesADatabaseThatIsNotStoredOrATableThatIsNotItsOwn) {
   document["case"]["model"].erase("database");
   EXPECT_EQ(expand_study(document).runs[0].case_json["model"]["table"], table_json(0.005))
       << "a table given without a database runs as given";
+}
+
+// Run 5 is a stored run of the tiny grid with a steady solution; the others have none. Counts
+// the look-ups.
+struct StoredRuns {
+  int lookups = 0;
+  StoredSteady operator()(int id) {
+    ++lookups;
+    if (id != 5) throw std::invalid_argument("run " + std::to_string(id) + " is not a stored run");
+    json grid = to_json(CaseSpec{})["grid"];
+    grid["preset"] = "tiny";
+    return {"/data/runs/5/steady.h5", std::string(64, 'a'), grid};
+  }
+};
+
+TEST(StudyExpander, ResolvesAStoredRunToStartFromIntoItsFileAndChecksum) {
+  const json document = R"({"name": "from 5", "case": {"grid": {"preset": "tiny"},
+      "steady": {"restart_from": {"run": 5}}},
+      "method": {"type": "list", "variables": [{"path": "numerics.dissipation.vis4"}],
+                 "list_of_points": [[2.0], [1.75]]}})"_json;
+  StoredRuns runs;
+  const Study study = expand_study(document, {}, std::ref(runs));
+  ASSERT_EQ(study.runs.size(), 2u);
+  for (const ExpandedRun& run : study.runs) {
+    EXPECT_EQ(run.case_json["steady"]["restart"], "/data/runs/5/steady.h5");
+    EXPECT_EQ(run.case_json["steady"]["restart_from"],
+              json({{"run", 5}, {"sha256", std::string(64, 'a')}}));
+  }
+  EXPECT_EQ(runs.lookups, 1) << "the stored run is looked up once for the study";
+  json plain = document;
+  plain["case"]["steady"].erase("restart_from");
+  EXPECT_NE(expand_study(plain).runs[0].fingerprint, study.runs[0].fingerprint);
+
+  json pinned = document;
+  pinned["case"]["steady"]["restart_from"]["sha256"] = std::string(64, 'a');
+  EXPECT_EQ(expand_study(pinned, {}, StoredRuns()).runs.size(), 2u) << "its own checksum";
+}
+
+TEST(StudyExpander, RefusesARunToStartFromThatCannotBeUsedNamingTheKey) {
+  json document = R"({"name": "from", "case": {"grid": {"preset": "tiny"},
+      "steady": {"restart_from": {"run": 9}}}})"_json;
+  EXPECT_TRUE(
+      refused_at(document, "case.steady.restart_from", "run 9 is not a stored run", StoredRuns()));
+  EXPECT_TRUE(refused_at(with(document, "/case/steady/restart_from/run", 5),
+                         "case.steady.restart_from",
+                         "there are no stored runs here"));
+  document["case"]["steady"]["restart_from"]["run"] = 5;
+  EXPECT_TRUE(refused_at(with(document, "/case/grid/preset", "coarse"),
+                         "case.steady.restart_from",
+                         "run 5 is on another grid",
+                         StoredRuns()));
+  EXPECT_TRUE(refused_at(with(document, "/case/steady/restart", "/etc/passwd"),
+                         "case.steady.restart",
+                         "give steady.restart_from or steady.restart, not both",
+                         StoredRuns()));
+  EXPECT_TRUE(refused_at(with(document, "/case/steady/restart_from/sha256", std::string(64, 'b')),
+                         "case.steady.restart_from.sha256",
+                         "is not that of run 5's steady solution",
+                         StoredRuns()));
+  EXPECT_TRUE(refused_at(with(document, "/case/steady/restart_from/run", "5"),
+                         "case.steady.restart_from.run",
+                         "expected an integer",
+                         StoredRuns()));
+  EXPECT_TRUE(refused_at(with(document, "/case/steady/restart_from/path", "/etc"),
+                         "case.steady.restart_from.path",
+                         "unknown key",
+                         StoredRuns()));
+  EXPECT_TRUE(refused_at(with(document, "/case/steady/restart_from", 5),
+                         "case.steady.restart_from",
+                         "expected an object",
+                         StoredRuns()));
+  json level2 = with(document, "/case/model", {{"engine", "level2"}, {"table", table_json(0.0)}});
+  EXPECT_TRUE(refused_at(
+      level2, "case.steady.restart_from", "a level2 run has no steady start", StoredRuns()));
+  EXPECT_TRUE(problems_of(document, StoredRuns()).empty())
+      << listed(problems_of(document, StoredRuns()));
 }
 
 TEST(StudyExpander, CountsADatabaseRunInItems) {

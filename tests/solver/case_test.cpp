@@ -109,7 +109,13 @@ CaseSpec everything_changed() {
   c.numerics.smoother = SmootherKind::kLuSgs;
   c.numerics.lu_sgs = {12.5, 1.0 + 1.0 / 3.0};
   c.numerics.multigrid = {4, CycleKind::kV, 2, 1, 1.0 / 7.0};
-  c.steady = {5.5, -2.5, 12, 8.5, DropFromKind::kFreeStream, "start.h5"};
+  c.steady = {5.5,
+              -2.5,
+              12,
+              8.5,
+              DropFromKind::kFreeStream,
+              "start.h5",
+              StoredRestart{3, std::string(64, 'c')}};
   c.time = {0.1,
             10.3,
             7,
@@ -439,6 +445,32 @@ TEST(Case, InnerMultigridIsTheNumericsOnesUnlessGiven) {
                           "time.inner_multigrid.sweeps: unknown key"));
 }
 
+TEST(Case, RestartFromRecordsAStoredRunAndItsChecksum) {
+  json j = to_json(CaseSpec{});
+  EXPECT_EQ(j["steady"]["restart_from"], nullptr);
+  j["steady"]["restart_from"] = {{"run", 7}};
+  const CaseSpec given = parse_case(j);
+  ASSERT_TRUE(given.steady.restart_from);
+  EXPECT_EQ(given.steady.restart_from->run, 7);
+  EXPECT_EQ(given.steady.restart_from->sha256, "");
+  EXPECT_EQ(parse_case(to_json(given)), given);
+  EXPECT_NE(case_fingerprint(given), case_fingerprint(CaseSpec{}));
+
+  EXPECT_EQ(parse_error(with(j, "/steady/restart_from/run", 0)),
+            "steady.restart_from.run: 0 is below 1");
+  EXPECT_EQ(parse_error(with(j, "/steady/restart_from/sha256", "ABC")),
+            "steady.restart_from.sha256: 'ABC' is not 64 lower-case hex digits");
+  EXPECT_EQ(parse_error(with(j, "/steady/restart_from/sha256", std::string(64, 'a'))), "");
+  EXPECT_TRUE(starts_with(parse_error(with(j, "/steady/restart_from/path", "/etc/passwd")),
+                          "steady.restart_from.path: unknown key"));
+}
+
+TEST(Case, ASegmentWithoutItsEndIsRefusedNamingIt) {
+  json j = to_json(custom_case());
+  j["schedule"]["segments"][0].erase("tau_end");
+  EXPECT_EQ(parse_error(j), "schedule.segments[0].tau_end: 0 is not above tau_start 0");
+}
+
 TEST(CaseModel, Level2CaseRoundTripsWithItsTable) {
   const CaseSpec spec = level2_case();
   const json j = to_json(spec);
@@ -488,22 +520,26 @@ struct SchemaNode {
   std::string pointer;  // JSON pointer into a case: /schedule/segments/0/tau_end
   json schema;
   bool leaf;
+  bool required;  // in its object's "required": it has no default
 };
 
 void walk_schema(const json& node,
                  const std::string& path,
                  const std::string& pointer,
+                 bool required,
                  std::vector<SchemaNode>& out) {
   const bool object = node.contains("properties");
   const bool object_array = node.contains("items") && node["items"].contains("properties");
-  if (!path.empty()) out.push_back({path, pointer, node, !object && !object_array});
+  if (!path.empty()) out.push_back({path, pointer, node, !object && !object_array, required});
   if (object) {
     EXPECT_EQ(node.value("additionalProperties", json(true)), json(false)) << path;
+    const json names = node.value("required", json::array());
     for (const auto& [key, child] : node["properties"].items()) {
-      walk_schema(child, path.empty() ? key : path + "." + key, pointer + "/" + key, out);
+      const bool needed = std::find(names.begin(), names.end(), key) != names.end();
+      walk_schema(child, path.empty() ? key : path + "." + key, pointer + "/" + key, needed, out);
     }
   } else if (object_array) {
-    walk_schema(node["items"], path + "[0]", pointer + "/0", out);
+    walk_schema(node["items"], path + "[0]", pointer + "/0", false, out);
   }
 }
 
@@ -526,7 +562,7 @@ class CaseSchema : public ::testing::Test {
     ASSERT_TRUE(file) << "schema/case.schema.json";
     const json schema = json::parse(file);
     EXPECT_EQ(schema.at("$schema"), "https://json-schema.org/draft/2020-12/schema");
-    walk_schema(schema, "", "", nodes_);
+    walk_schema(schema, "", "", false, nodes_);
     ASSERT_FALSE(nodes_.empty());
   }
 
@@ -555,6 +591,12 @@ TEST_F(CaseSchema, HasTheParsersDefaults) {
   const json defaults = to_json(with_default_segment);
   const json no_segments = to_json(CaseSpec{});
   for (const SchemaNode& node : nodes_) {
+    // A required key has no default: one would contradict its being required (and, for a
+    // segment's tau_end, its own exclusiveMinimum).
+    if (node.required) {
+      EXPECT_FALSE(node.schema.contains("default")) << node.path;
+      continue;
+    }
     if (!node.leaf && !node.schema.contains("default")) continue;
     ASSERT_TRUE(node.schema.contains("default")) << node.path;
     ASSERT_TRUE(node.schema.contains("description")) << node.path;

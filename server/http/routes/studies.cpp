@@ -12,6 +12,7 @@
 #include "http/routes/runs.hpp"
 #include "store/database_store.hpp"
 #include "store/job_queue.hpp"
+#include "store/steady_solutions.hpp"
 #include "store/study_expander.hpp"
 #include "store/study_store.hpp"
 
@@ -86,21 +87,30 @@ void add_study_routes(RouteTable& routes, const RouteContext& context) {
        [context](const httplib::Request& req, httplib::Response& res) {
          Study study;
          try {
-           study = expand_study_text(req.body, [&context](int id) {
-             auto d = context.db();
-             return DatabaseStore(*d).table(id);
-           });
+           study = expand_study_text(
+               req.body,
+               [&context](int id) {
+                 auto d = context.db();
+                 return DatabaseStore(*d).table(id);
+               },
+               [&context](int id) {
+                 auto d = context.db();
+                 return steady_solution_to_start_from(*d, context.options.data, id);
+               });
          } catch (const StudyError& e) {
            throw ApiError(422, "Invalid study", e.what(), e.problems());
          }
          // A path would be opened on the server's machine (any file it can read); the command
-         // line, on the user's own, keeps them.
+         // line, on the user's own, keeps them. A stored run's is the server's own resolution.
          for (const ExpandedRun& run : study.runs) {
-           if (!run.case_json.at("steady").at("restart").get<std::string>().empty()) {
+           const json& steady = run.case_json.at("steady");
+           if (!steady.at("restart").get<std::string>().empty() &&
+               steady.at("restart_from").is_null()) {
              throw ApiError(422,
                             "Invalid study",
                             "case.steady.restart: a study submitted to the service names no file "
-                            "of the server; leave it empty",
+                            "of the server; leave it empty, or start from a stored run's steady "
+                            "solution with case.steady.restart_from {\"run\": id}",
                             {{"case.steady.restart", "a server path is not accepted"}});
            }
          }

@@ -4,7 +4,7 @@
 // the lease token in the body (the file uploads, whose body is the file, in X-Lease-Token) and
 // answer 409 once the lease is gone. The checkpoint files travel through the server: a remote
 // worker uploads each before the report that registers it, with the server's path, and
-// downloads the one it resumes from.
+// downloads the one it resumes from; so do a run's steady solution and a database file.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -24,7 +24,9 @@
 #include "io/aero_database_hdf5.hpp"
 #include "io/checkpoint.hpp"
 #include "io/sha256.hpp"
+#include "io/solution_hdf5.hpp"
 #include "store/result_store.hpp"
+#include "store/steady_solutions.hpp"
 
 namespace rollsim::server {
 namespace {
@@ -88,6 +90,42 @@ json upload_operation(const std::string& what, const json& created, const std::s
                         "The SHA-256 of the body, lower-case hex; a body that differs is a 422",
                         true)}},
           {"responses", responses}};
+}
+
+// A 200 whose body is an HDF5 file.
+json hdf5_response() {
+  return {{"description", "The file"},
+          {"content",
+           {{"application/x-hdf5",
+             {{"schema", {{"type", "string"}, {"contentMediaType", "application/x-hdf5"}}}}}}}};
+}
+
+// The file at `path` as the answer, read as it is sent.
+void send_hdf5_file(httplib::Response& res, const std::string& path) {
+  auto file = std::make_shared<std::ifstream>(path, std::ios::binary);
+  res.set_content_provider(std::filesystem::file_size(path),
+                           "application/x-hdf5",
+                           [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                             std::vector<char> buffer(std::min<std::size_t>(length, 1 << 16));
+                             file->seekg(static_cast<std::streamoff>(offset));
+                             file->read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+                             return static_cast<bool>(*file) &&
+                                    sink.write(buffer.data(), buffer.size());
+                           });
+}
+
+// An upload's lease and SHA-256 (X-Lease-Token, X-Content-SHA256), the lease still held: checked
+// before the body is taken, so that a stale worker's file is not written (its body is read and
+// dropped); the fencing that counts is the registration's.
+struct HeldUpload {
+  Lease lease;
+  std::string sha256;
+};
+HeldUpload held_upload(Db& db, const httplib::Request& req) {
+  HeldUpload upload{upload_lease(req), upload_sha256(req)};
+  require_run(db, req);
+  if (!lease_holds(db, upload.lease)) throw lease_lost(upload.lease);
+  return upload;
 }
 
 // A body member that from_json refuses is the client's mistake, named by its path.
@@ -412,13 +450,8 @@ void add_report_routes(RouteTable& routes, const RouteContext& context) {
                           "step: the checkpoint's step is required",
                           {{"step", "required"}});
          }
-         const Lease lease = upload_lease(req);
-         const std::string sha = upload_sha256(req);
          auto d = context.db();
-         require_run(*d, req);
-         // Before the body is taken, so that a stale worker's file is not written (its body is
-         // read and dropped); the fencing that counts is the report's.
-         if (!lease_holds(*d, lease)) throw lease_lost(lease);
+         const auto [lease, sha] = held_upload(*d, req);
          const std::string path = files.checkpoint(lease.run_id, static_cast<int>(*step));
          const std::int64_t bytes =
              receive_file(res, read, path, sha, *uploads, context.options.checkpoint_limit);
@@ -448,11 +481,8 @@ void add_report_routes(RouteTable& routes, const RouteContext& context) {
        [context, files, uploads](const httplib::Request& req,
                                  httplib::Response& res,
                                  const httplib::ContentReader& read) {
-         const Lease lease = upload_lease(req);
-         const std::string sha = upload_sha256(req);
          auto d = context.db();
-         require_run(*d, req);
-         if (!lease_holds(*d, lease)) throw lease_lost(lease);
+         const auto [lease, sha] = held_upload(*d, req);
          const std::string path = (files.dir(lease.run_id) / "database.h5").string();
          receive_file(res, read, path, sha, *uploads, context.options.checkpoint_limit);
          flow::AeroDatabase database;
@@ -468,16 +498,44 @@ void add_report_routes(RouteTable& routes, const RouteContext& context) {
          send_json(res, {{"run_id", lease.run_id}, {"database", *id}, {"path", path}}, 201);
        }});
   routes.push_back(
+      {"PUT",
+       "/api/runs/{id}/lease/steady",
+       "Store the run's steady solution (body: its bytes; headers X-Lease-Token and "
+       "X-Content-SHA256) -> 201 {path}: where the server keeps it",
+       {},
+       upload_operation("The steady solution file",
+                        oas::object({{"run_id", oas::integer(1)},
+                                     {"path", {{"type", "string"}}},
+                                     {"sha256", {{"type", "string"}}}},
+                                    {"run_id", "path", "sha256"},
+                                    true),
+                        "The body's SHA-256 is not X-Content-SHA256, or not a steady solution"),
+       nullptr,
+       true,
+       [context, uploads](const httplib::Request& req,
+                          httplib::Response& res,
+                          const httplib::ContentReader& read) {
+         auto d = context.db();
+         const auto [lease, sha] = held_upload(*d, req);
+         const std::string path = steady_solution_path(context.options.data, lease.run_id);
+         receive_file(res, read, path, sha, *uploads, context.options.checkpoint_limit);
+         try {
+           io::read_solution_hdf5(path);
+         } catch (const std::exception& e) {
+           std::filesystem::remove(path);
+           throw ApiError(
+               422, "Invalid steady solution", std::string("the file is refused: ") + e.what());
+         }
+         if (!ResultStore(*d).store_steady_solution(lease, path, sha)) throw lease_lost(lease);
+         send_json(res, {{"run_id", lease.run_id}, {"path", path}, {"sha256", sha}}, 201);
+       }});
+  routes.push_back(
       {"GET",
        "/api/runs/{id}/checkpoints/{step}/file",
        "Download a registered checkpoint file (application/x-hdf5), for a remote worker's resume",
        {},
        {{"responses",
-         {{"200",
-           {{"description", "The file"},
-            {"content",
-             {{"application/x-hdf5",
-               {{"schema", {{"type", "string"}, {"contentMediaType", "application/x-hdf5"}}}}}}}}},
+         {{"200", hdf5_response()},
           {"404", oas::problem("No such run, or no checkpoint file of this step")}}}},
        [context](const httplib::Request& req, httplib::Response& res) {
          auto d = context.db();
@@ -493,16 +551,27 @@ void add_report_routes(RouteTable& routes, const RouteContext& context) {
                           "run " + std::to_string(id_of(req)) + " has no checkpoint file of step " +
                               step_text.substr(0, 12));
          }
-         auto file = std::make_shared<std::ifstream>(row->path, std::ios::binary);
-         res.set_content_provider(
-             std::filesystem::file_size(row->path),
-             "application/x-hdf5",
-             [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
-               std::vector<char> buffer(std::min<std::size_t>(length, 1 << 16));
-               file->seekg(static_cast<std::streamoff>(offset));
-               file->read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-               return static_cast<bool>(*file) && sink.write(buffer.data(), buffer.size());
-             });
+         send_hdf5_file(res, row->path);
+       },
+       true});
+  routes.push_back(
+      {"GET",
+       "/api/runs/{id}/steady/file",
+       "Download a run's steady solution (application/x-hdf5): its steady start, which a study "
+       "starts from with case.steady.restart_from {\"run\": id}",
+       {},
+       {{"responses",
+         {{"200", hdf5_response()},
+          {"404", oas::problem("No such run, or it has no steady solution")}}}},
+       [context](const httplib::Request& req, httplib::Response& res) {
+         auto d = context.db();
+         require_run(*d, req);
+         const std::string path = steady_solution_path(context.options.data, id_of(req));
+         if (!ResultStore(*d).steady_solution(id_of(req)) || !std::filesystem::exists(path)) {
+           throw ApiError(
+               404, "Not found", "run " + std::to_string(id_of(req)) + " has no steady solution");
+         }
+         send_hdf5_file(res, path);
        },
        true});
 }
