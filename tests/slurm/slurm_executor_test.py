@@ -279,6 +279,5 @@ def test_preemption(home):
 if __name__ == "__main__":
     reason = workers.machine_can_run_a_cluster()
     if reason:
-        print(f"SKIP: {reason}")
-        sys.exit(77)
+        sys.exit(f"FAIL: no cluster can run here: {reason}")
     e2e.run_scenarios({"executor": test_executor, "preemption": test_preemption})

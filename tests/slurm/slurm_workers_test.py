@@ -9,8 +9,8 @@ the pending job starts in its place, and one of the other two resumes the run, w
 still byte-identical to `rollsim run` of its stored case. Every job ends by itself once the queue is empty
 (--exit-when-idle). The cluster is taken down whatever happens.
 
-Skipped (exit 77) where no cluster can run: not root, or slurm-wlm and munge not installed
-(scripts/setup installs them). A cluster that does not start is a failure.
+Where no cluster can run (not root, or slurm-wlm and munge not installed: scripts/setup
+installs them) it fails saying why, as it does when a cluster does not start.
 
 Usage: slurm_workers_test.py ROLLSIM_SERVER ROLLSIM_WORKER ROLLSIM SCRATCH_DIR [TEST ...]
 """
@@ -170,6 +170,5 @@ def machine_can_run_a_cluster():
 if __name__ == "__main__":
     reason = machine_can_run_a_cluster()
     if reason:
-        print(f"SKIP: {reason}")
-        sys.exit(77)
+        sys.exit(f"FAIL: no cluster can run here: {reason}")
     e2e.run_scenarios({"array_job": test_array_job})
