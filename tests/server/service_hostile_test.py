@@ -159,6 +159,13 @@ def test_named_files(home):
         check(run["state"] == "failed", f"the run is {run['state']}, not failed")
         check(len(run["attempt_log"]) == 1, f"retries spent: {run['attempt_log']}")
         check("input: steady.restart: " in (run["error"] or ""), f"the reason: {run['error']}")
+
+        # A case stored under looser ranges than today's is still shown as it was stored.
+        case["time"]["dtau"] = 1e-9
+        with sqlite3.connect(os.path.join(home, "study.sqlite")) as db:
+            db.execute("UPDATE runs SET case_json = ? WHERE id = ?", (json.dumps(case), run["id"]))
+        shown = server.get(f"/api/runs/{run['id']}")
+        check(shown["case"]["time"]["dtau"] == 1e-9, f"the stored case: {shown['case']['time']}")
     finally:
         server.stop()
 

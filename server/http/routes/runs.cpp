@@ -38,6 +38,15 @@ std::vector<std::string> run_outcomes() {
   return values;
 }
 
+// The stored case's inner cycle limit, read as a value rather than by parsing the case: a case
+// stored under earlier, looser ranges must still be shown, not answered with a 500.
+int stored_inner_max_cycles(const json& stored_case) {
+  const json::json_pointer key("/time/inner_max_cycles");
+  return stored_case.contains(key) && stored_case[key].is_number_integer()
+             ? stored_case[key].get<int>()
+             : CaseSpec{}.time.inner_max_cycles;
+}
+
 std::string history_csv(const std::vector<flow::StepRecord>& rows) {
   std::string out = io::history_csv_header() + "\n";
   for (const flow::StepRecord& r : rows) out += io::history_csv_row(r) + "\n";
@@ -188,9 +197,9 @@ void add_run_routes(RouteTable& routes, const RouteContext& context) {
                       auto d = context.db();
                       auto r = StudyStore(*d).run(id_of(req));
                       if (!r) throw ApiError(404, "Not found", "no run " + req.matches[1].str());
-                      (*r)["steps_at_inner_max_cycles"] = flow::steps_at_inner_max_cycles(
-                          ResultStore(*d).history(id_of(req)),
-                          parse_case((*r)["case"]).time.inner_max_cycles);
+                      (*r)["steps_at_inner_max_cycles"] =
+                          flow::steps_at_inner_max_cycles(ResultStore(*d).history(id_of(req)),
+                                                          stored_inner_max_cycles((*r)["case"]));
                       send_json(res, *r);
                     }});
   routes.push_back(
