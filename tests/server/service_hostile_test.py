@@ -166,6 +166,8 @@ def test_named_files(home):
             db.execute("UPDATE runs SET case_json = ? WHERE id = ?", (json.dumps(case), run["id"]))
         shown = server.get(f"/api/runs/{run['id']}")
         check(shown["case"]["time"]["dtau"] == 1e-9, f"the stored case: {shown['case']['time']}")
+        problem = e2e.expect_problem(server, "POST", f"/api/runs/{run['id']}/classify", 409)
+        check("time.dtau" in problem["detail"], f"the reason: {problem['detail']}")
     finally:
         server.stop()
 

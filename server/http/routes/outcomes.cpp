@@ -69,18 +69,28 @@ void add_outcome_routes(RouteTable& routes, const RouteContext& context) {
          {{"200",
            oas::json_response("The new outcomes, stored",
                               run_rows_schema("outcomes", oas::ref("OutcomeRow")))},
-          {"409", oas::problem("The run has no history yet")}}}},
+          {"409",
+           oas::problem("The run has no history yet, or its stored case is out of today's "
+                        "ranges")}}}},
        [context](const httplib::Request& req, httplib::Response& res) {
          auto d = context.db();
          const std::optional<std::string> case_text = StudyStore(*d).case_json(id_of(req));
          if (!case_text) throw ApiError(404, "Not found", "no run " + req.matches[1].str());
+         CaseSpec spec;
+         try {
+           spec = parse_case_text(*case_text);
+         } catch (const std::invalid_argument& e) {
+           // Stored under looser ranges than today's: the run stands, but cannot be reclassified.
+           throw ApiError(409,
+                          "Stored case out of range",
+                          "run " + req.matches[1].str() + "'s stored case: " + e.what());
+         }
          ResultStore results(*d);
          const std::vector<flow::StepRecord> history = results.history(id_of(req));
          if (history.empty()) {
            throw ApiError(409, "No history", "run " + req.matches[1].str() + " has no history yet");
          }
-         const std::vector<OutcomeRow> rows =
-             classify_history(parse_case_text(*case_text), history, std::nullopt);
+         const std::vector<OutcomeRow> rows = classify_history(spec, history, std::nullopt);
          results.replace_outcomes(id_of(req), rows);
          send_json(res, {{"run_id", id_of(req)}, {"outcomes", json_array(rows)}});
        },
