@@ -12,6 +12,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "core/vec3.hpp"
 
@@ -20,6 +21,9 @@ namespace rollsim {
 inline constexpr int kLanes = 4;
 using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
 using LaneBits = std::uint64_t __attribute__((vector_size(kLanes * sizeof(double))));
+
+// What a comparison of Lanes gives: all bits set in the lanes where it holds, else zero.
+using LaneMask = decltype(Lanes{} < Lanes{});
 
 inline Lanes broadcast(double x) { return Lanes{x, x, x, x}; }
 
@@ -52,6 +56,39 @@ inline Vec3Lanes operator+(const Vec3Lanes& a, const Vec3Lanes& b) {
 }
 inline Vec3Lanes operator-(const Vec3Lanes& a, const Vec3Lanes& b) {
   return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}};
+}
+
+// Five components (a flow state or a flux) of four cells or faces.
+struct Vec5Lanes {
+  Lanes c[5];
+  Lanes operator[](int v) const { return c[v]; }
+};
+
+// The five components of four records of five doubles each (r[l][v] for v = 0 .. 4), loaded as
+// whole records and transposed: four loads and eight shuffles for the first four components,
+// where gathering them one by one takes four loads and three inserts per component.
+inline Vec5Lanes transpose_records(const double* r0,
+                                   const double* r1,
+                                   const double* r2,
+                                   const double* r3) {
+  const auto load = [](const double* p) {
+    Lanes x;
+    std::memcpy(&x, p, sizeof x);
+    return x;
+  };
+  const Lanes a = load(r0);
+  const Lanes b = load(r1);
+  const Lanes c = load(r2);
+  const Lanes d = load(r3);
+  const Lanes ab_even = __builtin_shufflevector(a, b, 0, 4, 2, 6);  // a0 b0 a2 b2
+  const Lanes ab_odd = __builtin_shufflevector(a, b, 1, 5, 3, 7);   // a1 b1 a3 b3
+  const Lanes cd_even = __builtin_shufflevector(c, d, 0, 4, 2, 6);
+  const Lanes cd_odd = __builtin_shufflevector(c, d, 1, 5, 3, 7);
+  return {{__builtin_shufflevector(ab_even, cd_even, 0, 1, 4, 5),
+           __builtin_shufflevector(ab_odd, cd_odd, 0, 1, 4, 5),
+           __builtin_shufflevector(ab_even, cd_even, 2, 3, 6, 7),
+           __builtin_shufflevector(ab_odd, cd_odd, 2, 3, 6, 7),
+           Lanes{r0[4], r1[4], r2[4], r3[4]}}};
 }
 
 // a . b and a x b in the orders of Eigen's Vec3::dot and Vec3::cross.

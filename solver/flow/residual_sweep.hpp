@@ -6,6 +6,11 @@
 // flux is computed once per sweep (a k-face plane, a j-face row and an i-face line are kept while
 // their two cells are visited), so one pass over memory evaluates the whole residual: the
 // arrays that do not fit in cache are read once and each cell's result is written once.
+// The faces are taken a row at a time, a row being the faces of one direction side by side along
+// i, whose stencils' cells are neighbours in storage: four faces at a time in lanes
+// (core/lanes.hpp), with the one-face kernels' operations in their order, so that each face's
+// flux has the same bits as from those kernels (the central flux of every scheme and the JST
+// dissipation; the other dissipations run face by face).
 // Each cell's sum is taken in one fixed order, (i faces + j faces) + k faces, from fluxes that
 // are pure functions of the state, so the result does not depend on the number of threads
 // (a thread's first k-face plane is its neighbour's last, computed again, bit for bit).
@@ -45,6 +50,12 @@ struct Axis {
     if constexpr (D == 1) return g.speed_j(a, t, b);
     return g.speed_k(a, b, t);
   }
+  // The grid speeds of the faces of direction D; empty for a fixed grid.
+  static const Array3<double>& speeds(const grid::Block& g) {
+    if constexpr (D == 0) return g.face_speed.i;
+    if constexpr (D == 1) return g.face_speed.j;
+    return g.face_speed.k;
+  }
   static bool periodic(const bc::BlockBoundaries& bc) {
     return D == 1 && bc.j == bc::Side::kPeriodic;
   }
@@ -75,21 +86,122 @@ void central_face(const FlowLevel& L, int t, int a, int b, const Vec3& S, double
                          out);
 }
 
-// The central flux of face t, or on a slip wall the pressure flux (0, p_w S, p_w x_t . S).
+struct FaceFluxes {
+  Cons convective;
+  Cons dissipative;
+};
+
+// A row of faces of direction D: `count` faces side by side along i, face n at (t + n, a, b) for
+// D = 0 and at (t, a + n, b) otherwise, so that the cells at each place of the faces' stencils,
+// and the faces' metrics, are neighbours in storage from face to face.
 template <int D>
-void convective_face(const FlowLevel& L, int t, int a, int b, Cons& out) {
-  const Vec3& S = Axis<D>::face(L.block.metrics, t, a, b);
-  if (S.isZero(0.0)) {  // a collapsed face carries no flux
-    out = Cons();
-    return;
+struct FaceRow {
+  int t;
+  int a;
+  int b;
+  int count;
+
+  int t_of(int n) const { return D == 0 ? t + n : t; }
+  int a_of(int n) const { return D == 0 ? a : a + n; }
+  // The record of face 0's cell at offset `m` across the face (m = 0: the cell above it), to
+  // which face n adds n.
+  template <class T>
+  const T* cells(const Field<T>& f, int m) const {
+    return &at<Field<T>, D>(f, t + m, a, b);
   }
-  const double g = Axis<D>::speed(L.block, t, a, b);
-  if (is_wall<D>(L, t, a, b)) {
-    const double p = bc::wall_pressure(L.block, L.bc, L.W, L.gas, a, b);  // D = 2: (a, b) = (i, j)
-    out = Cons(0.0, p * S, p * g);
-    return;
+};
+
+// Four faces of a row at a time: the lanes of a group that runs past the end of the row repeat
+// its last face, and their results are not stored. A full group's faces are known at compile
+// time to be neighbours, so that their records load from fixed offsets.
+template <bool Full>
+struct LaneGroup {
+  int first;
+  int count;
+
+  int face(int l) const { return first + offset(l); }
+  bool stored(int l) const { return Full || first + l < count; }
+  // Component v of the four faces' records, `group` pointing to the first face's.
+  template <class T>
+  Lanes of(const T* group, int v) const {
+    return Lanes{
+        group[offset(0)][v], group[offset(1)][v], group[offset(2)][v], group[offset(3)][v]};
   }
-  central_face<D>(L, t, a, b, S, g, out);
+  Lanes of(const double* group) const {
+    return Lanes{group[offset(0)], group[offset(1)], group[offset(2)], group[offset(3)]};
+  }
+  // The four faces' states (Cons or Prim), `group` pointing to the first face's.
+  template <class T>
+  Vec5Lanes state(const T* group) const {
+    const auto record = [&](int l) { return group[offset(l)].q.data(); };
+    return transpose_records(record(0), record(1), record(2), record(3));
+  }
+
+ private:
+  int offset(int l) const { return Full ? l : std::min(l, count - 1 - first); }
+};
+
+template <class GroupFn>
+void for_lane_groups(int count, GroupFn&& group) {
+  int first = 0;
+  for (; first + kLanes <= count; first += kLanes) group(LaneGroup<true>{first, count});
+  if (first < count) group(LaneGroup<false>{first, count});
+}
+
+// The lanes whose face is open (not collapsed: S != 0, as !S.isZero(0.0)) and no slip wall.
+template <int D, bool Full>
+LaneMask open_faces(const FlowLevel& L,
+                    const FaceRow<D>& row,
+                    const LaneGroup<Full>& lanes,
+                    const Vec3Lanes& area) {
+  LaneMask open = (area[0] != 0.0) | (area[1] != 0.0) | (area[2] != 0.0);
+  if (D == 2 && row.t == 0) {  // is_wall's row
+    for (int l = 0; l < kLanes; ++l) {
+      if (is_wall<D>(L, row.t, row.a_of(lanes.face(l)), row.b)) open[l] = 0;
+    }
+  }
+  return open;
+}
+
+// The convective fluxes of a row: the central flux four faces at a time (the same bits as
+// central_face), then in place of theirs a collapsed face's zero and a slip wall's pressure flux
+// (0, p_w S, p_w x_t . S).
+template <int D>
+void convective_row(const FlowLevel& L, const FaceRow<D>& row, FaceFluxes* out) {
+  const Cons* u_l = row.cells(L.U, -1);
+  const Cons* u_r = row.cells(L.U, 0);
+  const Prim* w_l = row.cells(L.W, -1);
+  const Prim* w_r = row.cells(L.W, 0);
+  const Vec3* S = &Axis<D>::face(L.block.metrics, row.t, row.a, row.b);
+  const bool moving = !L.block.face_speed.empty();
+  const double* g =
+      moving ? &at<Array3<double>, D>(Axis<D>::speeds(L.block), row.t, row.a, row.b) : nullptr;
+  for_lane_groups(row.count, [&](const auto lanes) {
+    const int n = lanes.first;
+    const Vec3Lanes area{{lanes.of(S + n, 0), lanes.of(S + n, 1), lanes.of(S + n, 2)}};
+    const Vec5Lanes f = flux::jst_central_flux(lanes.of(u_l + n, 4),
+                                               lanes.state(w_l + n),
+                                               lanes.of(u_r + n, 4),
+                                               lanes.state(w_r + n),
+                                               area,
+                                               moving ? lanes.of(g + n) : broadcast(0.0));
+    const LaneMask collapsed = (area[0] == 0.0) & (area[1] == 0.0) & (area[2] == 0.0);
+    for (int v = 0; v < 5; ++v) {
+      const Lanes q = collapsed ? broadcast(0.0) : f[v];  // a collapsed face carries no flux
+      for (int l = 0; l < kLanes; ++l) {
+        if (lanes.stored(l)) out[n + l].convective.q[v] = q[l];
+      }
+    }
+  });
+  if (D == 2 && row.t == 0) {  // is_wall's row
+    for (int n = 0; n < row.count; ++n) {
+      if (!S[n].isZero(0.0) && is_wall<D>(L, row.t, row.a_of(n), row.b)) {
+        // D = 2: (a, b) = (i, j)
+        const double p = bc::wall_pressure(L.block, L.bc, L.W, L.gas, row.a_of(n), row.b);
+        out[n].convective = Cons(0.0, p * S[n], p * (moving ? g[n] : 0.0));
+      }
+    }
+  }
 }
 
 // The Martinelli-scaled radius of the cell on the far side of face t in direction D for a
@@ -128,21 +240,65 @@ double face_phi(const FlowLevel& L, int t, int a, int b) {
   return 0.5 * (phi_l + phi_r);
 }
 
+// The JST dissipation of a row, four faces at a time: the same bits as jst_dissipation of each
+// face with its face_phi and face_sensor, and zero on walls and collapsed faces.
 template <int D>
-void dissipative_face(
-    const FlowLevel& L, const flux::Jst& s, int t, int a, int b, const Cons*, Cons& out) {
-  const Vec3& S = Axis<D>::face(L.block.metrics, t, a, b);
-  if (S.isZero(0.0) || is_wall<D>(L, t, a, b)) {
-    out = Cons();
-    return;
+void jst_dissipative_row(const FlowLevel& L,
+                         const flux::Jst& s,
+                         const FaceRow<D>& row,
+                         FaceFluxes* out) {
+  // The stencil's cells, from two below the face to one above it.
+  std::array<const Cons*, 4> u;
+  std::array<const Prim*, 4> w;
+  for (int m = 0; m < 4; ++m) {
+    u[m] = row.cells(L.U, m - 2);
+    w[m] = row.cells(L.W, m - 2);
   }
-  out = flux::jst_dissipation(s.coeffs,
-                              face_phi<D>(L, t, a, b),
-                              s.pressure_sensor ? face_sensor<D>(L, t, a, b) : 1.0,
-                              at<Field<Cons>, D>(L.U, t - 2, a, b),
-                              at<Field<Cons>, D>(L.U, t - 1, a, b),
-                              at<Field<Cons>, D>(L.U, t, a, b),
-                              at<Field<Cons>, D>(L.U, t + 1, a, b));
+  const Vec3* S = &Axis<D>::face(L.block.metrics, row.t, row.a, row.b);
+  const int n_cells = Axis<D>::n(L.block);
+  const bool periodic = Axis<D>::periodic(L.bc);
+  for_lane_groups(row.count, [&](const auto lanes) {
+    const int n = lanes.first;
+    const LaneMask open =
+        open_faces(L, row, lanes, {{lanes.of(S + n, 0), lanes.of(S + n, 1), lanes.of(S + n, 2)}});
+    // face_phi's average, in lanes where both cells of every face are block cells; the faces of
+    // the block's boundary take their ghosts' values face by face.
+    Lanes lambda;
+    const int t_first = row.t_of(n);
+    if ((t_first > 0 || periodic) && row.t_of(lanes.face(kLanes - 1)) < n_cells) {
+      const int t_left = t_first > 0 ? t_first - 1 : n_cells - 1;
+      const Vec3* phi_l = &at<Array3<Vec3>, D>(L.phi, t_left, row.a_of(n), row.b);
+      const Vec3* phi_r = &at<Array3<Vec3>, D>(L.phi, t_first, row.a_of(n), row.b);
+      lambda = 0.5 * (lanes.of(phi_l, D) + lanes.of(phi_r, D));
+    } else {
+      for (int l = 0; l < kLanes; ++l) {
+        const int f = lanes.face(l);
+        lambda[l] = open[l] ? face_phi<D>(L, row.t_of(f), row.a_of(f), row.b) : 0.0;
+      }
+    }
+    Lanes nu = broadcast(1.0);
+    if (s.pressure_sensor) {
+      const Lanes p0 = lanes.of(w[0] + n, 4);
+      const Lanes p1 = lanes.of(w[1] + n, 4);
+      const Lanes p2 = lanes.of(w[2] + n, 4);
+      const Lanes p3 = lanes.of(w[3] + n, 4);
+      nu = flux::jst_face_sensor(flux::jst_pressure_sensor(p0, p1, p2),
+                                 flux::jst_pressure_sensor(p1, p2, p3));
+    }
+    const Vec5Lanes d = flux::jst_dissipation(s.coeffs,
+                                              lambda,
+                                              nu,
+                                              lanes.state(u[0] + n),
+                                              lanes.state(u[1] + n),
+                                              lanes.state(u[2] + n),
+                                              lanes.state(u[3] + n));
+    for (int v = 0; v < 5; ++v) {
+      const Lanes q = open ? d[v] : broadcast(0.0);
+      for (int l = 0; l < kLanes; ++l) {
+        if (lanes.stored(l)) out[n + l].dissipative.q[v] = q[l];
+      }
+    }
+  });
 }
 
 // The scalar scheme's coefficient, shared out over the waves by |A| of the face's average state.
@@ -205,11 +361,6 @@ void dissipative_face(const FlowLevel& L,
   out = central - flux::roe_flux(face_l, face_r, S, g, L.gas, s.roe);
 }
 
-struct FaceFluxes {
-  Cons convective;
-  Cons dissipative;
-};
-
 // Per-thread face buffers, kept between sweeps so that no sweep allocates.
 struct Buffers {
   std::vector<FaceFluxes> k_plane;  // the k faces below the current plane, row by row
@@ -241,20 +392,28 @@ void sweep_with(const FlowLevel& L, bool convective, const S* dissipation, CellF
   const int nj = L.block.cj();
   const int nk = L.block.ck();
   const bool periodic_j = Axis<1>::periodic(L.bc);
-  // A face's fluxes, direction D, face t of line (a, b); a convective part not asked for is zero.
-  const auto face = [&]<int D>(std::integral_constant<int, D>, int t, int a, int b, FaceFluxes& f) {
-    if (convective) {
-      convective_face<D>(L, t, a, b, f.convective);
-    } else {
-      f.convective = Cons();
-    }
-    // Off walls and collapsed faces the convective flux is the central one, which the upwind
-    // dissipation would otherwise compute again.
-    if constexpr (Dissipative) {
-      const Cons* central = convective ? &f.convective : nullptr;
-      dissipative_face<D>(L, *dissipation, t, a, b, central, f.dissipative);
-    }
-  };
+  // The fluxes of a row of `count` faces into f[0 .. count - 1] (FaceRow); a convective part not
+  // asked for is zero. The JST dissipation runs a row at a time, the other schemes' face by face.
+  const auto face_row =
+      [&]<int D>(std::integral_constant<int, D>, int t, int a, int b, int count, FaceFluxes* f) {
+        const FaceRow<D> row{t, a, b, count};
+        if (convective) {
+          convective_row(L, row, f);
+        } else {
+          for (int n = 0; n < count; ++n) f[n].convective = Cons();
+        }
+        if constexpr (Dissipative && std::is_same_v<S, flux::Jst>) {
+          jst_dissipative_row(L, *dissipation, row, f);
+        } else if constexpr (Dissipative) {
+          for (int n = 0; n < count; ++n) {
+            // Off walls and collapsed faces the convective flux is the central one, which the
+            // upwind dissipation would otherwise compute again.
+            const Cons* central = convective ? &f[n].convective : nullptr;
+            dissipative_face<D>(
+                L, *dissipation, row.t_of(n), row.a_of(n), b, central, f[n].dissipative);
+          }
+        }
+      };
   constexpr std::integral_constant<int, 0> along_i;
   constexpr std::integral_constant<int, 1> along_j;
   constexpr std::integral_constant<int, 2> along_k;
@@ -266,21 +425,19 @@ void sweep_with(const FlowLevel& L, bool convective, const S* dissipation, CellF
     const int k_end = static_cast<int>(static_cast<long>(nk) * (id + 1) / threads);
     Buffers& buf = thread_buffers(ni, nj);
     if (k_begin < k_end) {
-      for (int j = 0; j < nj; ++j) {
-        for (int i = 0; i < ni; ++i) face(along_k, k_begin, i, j, buf.k_plane[i + ni * j]);
-      }
+      for (int j = 0; j < nj; ++j) face_row(along_k, k_begin, 0, j, ni, &buf.k_plane[ni * j]);
     }
     for (int k = k_begin; k < k_end; ++k) {
-      for (int i = 0; i < ni; ++i) face(along_j, 0, i, k, buf.j_low[i]);
+      face_row(along_j, 0, 0, k, ni, buf.j_low.data());
       if (periodic_j) std::copy_n(buf.j_low.begin(), ni, buf.j_first.begin());
       for (int j = 0; j < nj; ++j) {
         if (periodic_j && j == nj - 1) {
           std::copy_n(buf.j_first.begin(), ni, buf.j_high.begin());
         } else {
-          for (int i = 0; i < ni; ++i) face(along_j, j + 1, i, k, buf.j_high[i]);
+          face_row(along_j, j + 1, 0, k, ni, buf.j_high.data());
         }
-        for (int i = 0; i <= ni; ++i) face(along_i, i, j, k, buf.i_line[i]);
-        for (int i = 0; i < ni; ++i) face(along_k, k + 1, i, j, buf.k_row[i]);
+        face_row(along_i, 0, j, k, ni + 1, buf.i_line.data());
+        face_row(along_k, k + 1, 0, j, ni, buf.k_row.data());
         FaceFluxes* below = &buf.k_plane[static_cast<std::size_t>(ni) * j];
         for (int i = 0; i < ni; ++i) {
           const FaceFluxes& i0 = buf.i_line[i];

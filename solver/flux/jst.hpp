@@ -100,6 +100,32 @@ inline Cons jst_central_flux(const Prim& w_left,
   return flux;
 }
 
+// The same for four faces at once, lane by lane the same operations in the same order, so that
+// each lane gives the one-face kernel's bits (tests/solver/jst_test.cpp): the primitive states
+// and rho E of the cells on either side, the faces' areas and grid speeds.
+inline Vec5Lanes jst_central_flux(Lanes rho_E_left,
+                                  const Vec5Lanes& w_left,
+                                  Lanes rho_E_right,
+                                  const Vec5Lanes& w_right,
+                                  const Vec3Lanes& area,
+                                  Lanes grid_normal_speed) {
+  const Lanes V_l = w_left[1] * area[0] + w_left[2] * area[1] + w_left[3] * area[2];
+  const Lanes V_r = w_right[1] * area[0] + w_right[2] * area[1] + w_right[3] * area[2];
+  const Lanes mass_l = w_left[0] * (V_l - grid_normal_speed);
+  const Lanes mass_r = w_right[0] * (V_r - grid_normal_speed);
+  const Lanes p_l = w_left[4];
+  const Lanes p_r = w_right[4];
+  Vec5Lanes flux;
+  flux.c[0] = 0.5 * (mass_l + mass_r);
+  for (int d = 0; d < 3; ++d) {
+    flux.c[1 + d] = 0.5 * ((mass_l * w_left[1 + d] + p_l * area[d]) +
+                           (mass_r * w_right[1 + d] + p_r * area[d]));
+  }
+  flux.c[4] = 0.5 * ((rho_E_left * (V_l - grid_normal_speed) + p_l * V_l) +
+                     (rho_E_right * (V_r - grid_normal_speed) + p_r * V_r));
+  return flux;
+}
+
 // nu_i = |p_{i+1} - 2 p_i + p_{i-1}| / (p_{i+1} + 2 p_i + p_{i-1}), in [0, 1) for p > 0;
 // zero for linear pressure, O(1) at a shock.
 inline double jst_pressure_sensor(double p_m1, double p0, double p_p1) {
@@ -110,11 +136,28 @@ inline double jst_pressure_sensor(double p_m1, double p0, double p_p1) {
 // The sensor at face i+1/2: the larger of its two cells' sensors (standard JST).
 inline double jst_face_sensor(double nu_i, double nu_ip1) { return std::max(nu_i, nu_ip1); }
 
-// scale [eps2 (w_{i+1} - w_i) - eps4 (w_{i+2} - 3 w_{i+1} + 3 w_i - w_{i-1})], the blended
-// differences of JST's dissipation. The third difference is taken from first differences,
-// (D+ + D-) - 2 D0: exactly zero for a uniform state and exactly antisymmetric under mirroring
-// the stencil. Component by component, with no state-sized temporaries: their scalar stores read
-// back as vectors stalled the sweep.
+// Component v of scale [eps2 (w_{i+1} - w_i) - eps4 (w_{i+2} - 3 w_{i+1} + 3 w_i - w_{i-1})], the
+// blended differences of JST's dissipation, for one face (T = double) or four in lanes
+// (T = Lanes): one formula, so that a lane has the one face's bits. The third difference is
+// taken from first differences, (D+ + D-) - 2 D0: exactly zero for a uniform state and exactly
+// antisymmetric under mirroring the stencil.
+template <class T, class State>
+[[gnu::always_inline]] inline T jst_blended_difference(T scale,
+                                                       T eps2,
+                                                       T eps4,
+                                                       const State& wm1,
+                                                       const State& w0,
+                                                       const State& wp1,
+                                                       const State& wp2,
+                                                       int v) {
+  const T d_minus = w0[v] - wm1[v];
+  const T d0 = wp1[v] - w0[v];
+  const T d_plus = wp2[v] - wp1[v];
+  return scale * (eps2 * d0 - eps4 * ((d_plus + d_minus) - 2.0 * d0));
+}
+
+// All five components, with no state-sized temporaries: their scalar stores read back as
+// vectors stalled the sweep.
 [[gnu::always_inline]] inline Cons jst_blended_differences(double scale,
                                                            double eps2,
                                                            double eps4,
@@ -123,12 +166,8 @@ inline double jst_face_sensor(double nu_i, double nu_ip1) { return std::max(nu_i
                                                            const Cons& wp1,
                                                            const Cons& wp2) {
   Vec5 d;
-  for (int v = 0; v < 5; ++v) {
-    const double d_minus = w0.q[v] - wm1.q[v];
-    const double d0 = wp1.q[v] - w0.q[v];
-    const double d_plus = wp2.q[v] - wp1.q[v];
-    d[v] = scale * (eps2 * d0 - eps4 * ((d_plus + d_minus) - 2.0 * d0));
-  }
+  for (int v = 0; v < 5; ++v)
+    d[v] = jst_blended_difference(scale, eps2, eps4, wm1, w0, wp1, wp2, v);
   return Cons(d);
 }
 
@@ -156,6 +195,33 @@ inline JstWeights jst_weights(const JstCoeffs& c, double nu) {
                                                    const Cons& wp2) {
   const JstWeights e = jst_weights(c, nu);
   return jst_blended_differences(lambda, e.eps2, e.eps4, wm1, w0, wp1, wp2);
+}
+
+// The sensors and the dissipation of four faces at once, lane by lane the same operations in the
+// same order as the one-face kernels above, so that each lane gives those kernels' bits
+// (tests/solver/jst_test.cpp). The sweep loads the stencils of four neighbouring faces into the
+// lanes; the arithmetic, which the one-face kernel does in scalars and part vectors, then runs
+// in full vectors.
+inline Lanes jst_pressure_sensor(Lanes p_m1, Lanes p0, Lanes p_p1) {
+  const Lanes outer = p_p1 + p_m1;
+  return magnitude(outer - 2.0 * p0) / (outer + 2.0 * p0);
+}
+
+inline Lanes jst_face_sensor(Lanes nu_i, Lanes nu_ip1) { return larger(nu_i, nu_ip1); }
+
+inline Vec5Lanes jst_dissipation(const JstCoeffs& c,
+                                 Lanes lambda,
+                                 Lanes nu,
+                                 const Vec5Lanes& wm1,
+                                 const Vec5Lanes& w0,
+                                 const Vec5Lanes& wp1,
+                                 const Vec5Lanes& wp2) {
+  const Lanes eps2 = c.kappa2 * nu;
+  const Lanes eps4 = larger(broadcast(0.0), c.kappa4 - eps2);  // std::max(0.0, ...)'s rule
+  Vec5Lanes d;
+  for (int v = 0; v < 5; ++v)
+    d.c[v] = jst_blended_difference(lambda, eps2, eps4, wm1, w0, wp1, wp2, v);
+  return d;
 }
 
 // phi = lambda_dir (1 + (lambda_1 / lambda_dir)^zeta + (lambda_2 / lambda_dir)^zeta): the cell's

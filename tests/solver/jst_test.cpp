@@ -295,5 +295,106 @@ TEST(Jst, MartinelliRadiiOfFourCellsAreEachCellsOwn) {
   EXPECT_NEAR(roots[3], 2.0, 1e-15);
 }
 
+// The sweep takes the central flux of four faces at once: each face gets exactly the bits of the
+// one-face kernel, on fixed and moving faces, whatever the other lanes hold.
+TEST(Jst, CentralFluxOfFourFacesIsEachFacesOwn) {
+  std::mt19937 rng(38);
+  for (int n = 0; n < 400; ++n) {
+    std::array<Prim, kLanes> left;
+    std::array<Prim, kLanes> right;
+    std::array<Vec3, kLanes> areas;
+    std::array<double, kLanes> speeds;
+    for (int l = 0; l < kLanes; ++l) {
+      left[l] = random_prim(rng);
+      right[l] = (n + l) % 7 == 0 ? left[l] : random_prim(rng);
+      areas[l] = random_vector(rng);
+      speeds[l] = (n + l) % 3 == 0 ? 0.0 : 0.4 * areas[l].norm();
+    }
+    const auto lanes_of = [](const auto& records, int v) {
+      Lanes x;
+      for (int l = 0; l < kLanes; ++l) x[l] = records[l][v];
+      return x;
+    };
+    const auto state = [&](const std::array<Prim, kLanes>& w) {
+      Vec5Lanes q;
+      for (int v = 0; v < 5; ++v) q.c[v] = lanes_of(w, v);
+      return q;
+    };
+    const auto rho_E = [&](const std::array<Prim, kLanes>& w) {
+      Lanes x;
+      for (int l = 0; l < kLanes; ++l) x[l] = to_cons(w[l], kGas).rho_E();
+      return x;
+    };
+    const Vec3Lanes area{{lanes_of(areas, 0), lanes_of(areas, 1), lanes_of(areas, 2)}};
+    const Lanes g{speeds[0], speeds[1], speeds[2], speeds[3]};
+    const Vec5Lanes f =
+        jst_central_flux(rho_E(left), state(left), rho_E(right), state(right), area, g);
+    for (int l = 0; l < kLanes; ++l) {
+      const Cons alone = jst_central_flux(left[l], right[l], areas[l], speeds[l], kGas);
+      for (int v = 0; v < 5; ++v) {
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(f[v][l]), std::bit_cast<std::uint64_t>(alone[v]))
+            << "lane " << l << ", component " << v;
+      }
+    }
+  }
+}
+
+// The sweep takes the dissipation of four faces at once: each face gets exactly the bits of the
+// one-face sensors and dissipation, whatever the other lanes hold, with the sensor on and off
+// (nu = 1, the coarse levels), strong sensors (eps4 = 0) and a uniform stencil among them.
+TEST(Jst, DissipationOfFourFacesIsEachFacesOwn) {
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<double> radius(0.0, 20.0);
+  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  for (int n = 0; n < 400; ++n) {
+    std::array<std::array<Prim, 4>, kLanes> stencils;
+    std::array<double, kLanes> lambdas;
+    for (int l = 0; l < kLanes; ++l) {
+      for (Prim& w : stencils[l]) w = random_prim(rng);
+      if ((n + l) % 9 == 0) stencils[l].fill(stencils[l][0]);  // uniform: zero dissipation
+      if ((n + l) % 5 == 0) stencils[l][2].q[4] *= 40.0;       // a pressure jump: eps4 = 0
+      lambdas[l] = radius(rng);
+    }
+    const auto lanes_of = [&](int m) {
+      Vec5Lanes q;
+      for (int v = 0; v < 5; ++v) {
+        for (int l = 0; l < kLanes; ++l) q.c[v][l] = to_cons(stencils[l][m], kGas)[v];
+      }
+      return q;
+    };
+    const auto pressures = [&](int m) {
+      Lanes p;
+      for (int l = 0; l < kLanes; ++l) p[l] = stencils[l][m].p();
+      return p;
+    };
+    const Lanes sensors =
+        jst_face_sensor(jst_pressure_sensor(pressures(0), pressures(1), pressures(2)),
+                        jst_pressure_sensor(pressures(1), pressures(2), pressures(3)));
+    const bool sensor_on = n % 2 == 0;
+    const Lanes nu = sensor_on ? sensors : broadcast(1.0);
+    const Lanes lambda{lambdas[0], lambdas[1], lambdas[2], lambdas[3]};
+    const Vec5Lanes d =
+        jst_dissipation(kPaper, lambda, nu, lanes_of(0), lanes_of(1), lanes_of(2), lanes_of(3));
+    for (int l = 0; l < kLanes; ++l) {
+      const std::array<Prim, 4>& w = stencils[l];
+      const double face_nu =
+          sensor_on ? jst_face_sensor(jst_pressure_sensor(w[0].p(), w[1].p(), w[2].p()),
+                                      jst_pressure_sensor(w[1].p(), w[2].p(), w[3].p()))
+                    : 1.0;
+      EXPECT_EQ(bits(nu[l]), bits(face_nu)) << "lane " << l;
+      const Cons alone = jst_dissipation(kPaper,
+                                         lambdas[l],
+                                         face_nu,
+                                         to_cons(w[0], kGas),
+                                         to_cons(w[1], kGas),
+                                         to_cons(w[2], kGas),
+                                         to_cons(w[3], kGas));
+      for (int v = 0; v < 5; ++v) {
+        EXPECT_EQ(bits(d[v][l]), bits(alone[v])) << "lane " << l << ", component " << v;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rollsim::flux
