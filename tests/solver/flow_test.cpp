@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <variant>
 
 #include "bc/boundaries.hpp"
 #include "flow/free_stream.hpp"
 #include "flow/residual.hpp"
+#include "flow/residual_sweep.hpp"
 #include "flow/steady.hpp"
 #include "grid/c_o_grid.hpp"
 #include "grid/deformation.hpp"
@@ -106,6 +109,100 @@ TEST_P(FineResidual, IsTheResidualTheNextCycleReturns) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, FineResidual, kSchemesAndSmoothers, scheme_case_name);
+
+// The fluxes of face t of line (a, b) in direction D from the one-face kernels, as the sweep
+// took them face by face before it took them a row at a time in lanes.
+template <int D>
+sweep_detail::FaceFluxes one_face(const FlowLevel& L, const flux::Jst& s, int t, int a, int b) {
+  using namespace sweep_detail;
+  FaceFluxes f;
+  const Vec3& S = Axis<D>::face(L.block.metrics, t, a, b);
+  if (S.isZero(0.0)) return f;
+  const double g = Axis<D>::speed(L.block, t, a, b);
+  if (is_wall<D>(L, t, a, b)) {
+    const double p = bc::wall_pressure(L.block, L.bc, L.W, L.gas, a, b);
+    f.convective = Cons(0.0, p * S, p * g);
+    return f;
+  }
+  central_face<D>(L, t, a, b, S, g, f.convective);
+  f.dissipative = flux::jst_dissipation(s.coeffs,
+                                        face_phi<D>(L, t, a, b),
+                                        s.pressure_sensor ? face_sensor<D>(L, t, a, b) : 1.0,
+                                        at<Field<Cons>, D>(L.U, t - 2, a, b),
+                                        at<Field<Cons>, D>(L.U, t - 1, a, b),
+                                        at<Field<Cons>, D>(L.U, t, a, b),
+                                        at<Field<Cons>, D>(L.U, t + 1, a, b));
+  return f;
+}
+
+Array3<double> random_speeds(const Array3<Vec3>& faces, std::mt19937& rng) {
+  std::uniform_real_distribution<double> fraction(-0.3, 0.3);
+  Array3<double> speeds(faces.ni(), faces.nj(), faces.nk(), 0.0);
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    speeds.data()[f] = fraction(rng) * faces.data()[f].norm();
+  }
+  return speeds;
+}
+
+// The sweep takes its faces a row at a time, four in lanes: each cell's convective and
+// dissipative sums have the bits of the one-face kernels summed in the sweep's order, in a
+// developing flow on the deformed tiny grid (walls, the apex line's collapsed faces, the O
+// closure, the wake cut), with the pressure sensor on and off (the finest and the coarse levels'
+// JST), on fixed and on moving faces.
+TEST(Sweep, RowsOfFacesInLanesGiveTheOneFaceKernelsBits) {
+  time::Multigrid mg = tiny_multigrid(SchemeCase{"jst", SchemeKind::kJst},
+                                      bc::c_o_boundaries(),
+                                      free_stream_state(0.5, 17.0, 0.0, Gas{}));
+  for (int cycle = 0; cycle < 5; ++cycle) mg.cycle();
+  std::mt19937 rng(29);
+  for (const bool moving : {false, true}) {
+    for (const bool sensor : {true, false}) {
+      SCOPED_TRACE(std::string(moving ? "moving" : "fixed") + (sensor ? ", sensor" : ", nu = 1"));
+      FlowLevel L = mg.finest();
+      if (moving) {
+        const grid::Metrics& m = L.block.metrics;
+        L.block.face_speed = grid::FaceScalars{random_speeds(m.face_i, rng),
+                                               random_speeds(m.face_j, rng),
+                                               random_speeds(m.face_k, rng)};
+      }
+      flux::Jst& scheme = std::get<flux::Jst>(L.scheme);
+      scheme.pressure_sensor = sensor;
+      update_time_step(L, 1.0);
+      const int ni = L.block.ci();
+      const int nj = L.block.cj();
+      const int nk = L.block.ck();
+      Array3<Cons> Q(ni, nj, nk, Cons());
+      Array3<Cons> D(ni, nj, nk, Cons());
+      sweep_residual(L, {}, [&](int i, int j, int k, const Cons& q, const Cons& d) {
+        Q(i, j, k) = q;
+        D(i, j, k) = d;
+      });
+      const bool periodic = L.bc.j == bc::Side::kPeriodic;
+      int differing = 0;
+      int walls = 0;
+      for (int k = 0; k < nk; ++k) {
+        for (int j = 0; j < nj; ++j) {
+          for (int i = 0; i < ni; ++i) {
+            const auto i0 = one_face<0>(L, scheme, i, j, k);
+            const auto i1 = one_face<0>(L, scheme, i + 1, j, k);
+            const auto j0 = one_face<1>(L, scheme, j, i, k);
+            const auto j1 = one_face<1>(L, scheme, periodic && j == nj - 1 ? 0 : j + 1, i, k);
+            const auto k0 = one_face<2>(L, scheme, k, i, j);
+            const auto k1 = one_face<2>(L, scheme, k + 1, i, j);
+            const Cons q = ((i1.convective - i0.convective) + (j1.convective - j0.convective)) +
+                           (k1.convective - k0.convective);
+            const Cons d = ((i1.dissipative - i0.dissipative) + (j1.dissipative - j0.dissipative)) +
+                           (k1.dissipative - k0.dissipative);
+            differing += Q(i, j, k) == q && D(i, j, k) == d ? 0 : 1;
+            walls += k == 0 && sweep_detail::is_wall<2>(L, 0, i, j) ? 1 : 0;
+          }
+        }
+      }
+      EXPECT_EQ(differing, 0);
+      EXPECT_GT(walls, 0);
+    }
+  }
+}
 
 }  // namespace
 }  // namespace rollsim::flow
