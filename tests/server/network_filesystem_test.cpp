@@ -67,7 +67,8 @@ TEST(NetworkFilesystem, ADatabaseOnALocalDiskIsAccepted) {
   testing::ScratchDirectory scratch;
   struct statfs fs {};
   ASSERT_EQ(statfs(scratch.path().c_str(), &fs), 0);
-  if (network_filesystem(fs.f_type)) GTEST_SKIP() << "the temporary directory is a network one";
+  // The scratch directory must be local for this check to mean anything: fail, never skip.
+  ASSERT_FALSE(network_filesystem(fs.f_type)) << "the scratch directory is on a network filesystem";
   const std::string path = scratch.file("study.sqlite");
   // Before the file exists (its directory is asked) and after.
   EXPECT_NO_THROW(require_local_database(path));
