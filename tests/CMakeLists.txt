@@ -84,6 +84,12 @@ add_test(NAME cli.database_files_and_resume
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/database_cli_test.sh $<TARGET_FILE:rollsim>
           ${CMAKE_CURRENT_BINARY_DIR}/cli_database)
 set_tests_properties(cli.database_files_and_resume PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+# Valgrind cannot run the sanitizers' instrumented binaries.
+if(NOT ROLLSIM_SANITIZE)
+  add_test(NAME cli.callgrind_per_cell
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/callgrind_per_cell_cli_test.sh $<TARGET_FILE:rollsim>
+            ${CMAKE_CURRENT_BINARY_DIR}/cli_callgrind_per_cell)
+endif()
 include(server/study_tests.cmake)
 
 # The study database: queue, leases, fencing, results (each test on its own SQLite file).
