@@ -3,8 +3,10 @@
 """The roll history of one or more coupled runs (`rollsim run --dir DIR`), overlaid: phi(tau),
 C_l(tau) and the elevon schedule delta(tau), with the inner cycles each step used.
 
-Usage: scripts/plot_history.py OUT.png DIR[=LABEL] [DIR[=LABEL] ...] [--tau FROM TO] [--title T]
-Reads DIR/history.csv only (no rollsim code); --tau draws that stretch of time alone.
+Usage: scripts/plot_history.py OUT.png DIR[=LABEL][@TAU0] [...] [--tau FROM TO] [--title T]
+Reads DIR/history.csv only (no rollsim code); --tau draws that stretch of time alone; @TAU0
+draws that run from TAU0 on, at tau - TAU0, so that runs which reach the same state at
+different times (a run started from another's state at TAU0) share the axis.
 """
 import argparse
 import csv
@@ -25,7 +27,7 @@ def read_history(path):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("out")
-    parser.add_argument("runs", nargs="+", help="DIR or DIR=LABEL")
+    parser.add_argument("runs", nargs="+", help="DIR, DIR=LABEL, DIR@TAU0 or DIR=LABEL@TAU0")
     parser.add_argument("--tau", nargs=2, type=float, metavar=("FROM", "TO"),
                         help="draw only FROM <= tau <= TO")
     parser.add_argument("--title", default="paper schedule",
@@ -34,8 +36,13 @@ def main():
     fig, axes = plt.subplots(4, 1, figsize=(10, 11), sharex=True,
                              gridspec_kw={"height_ratios": [3, 2, 1, 1]})
     for run in args.runs:
+        run, at, tau0 = run.rpartition("@") if "@" in run else (run, "", "0")
         path, _, label = run.partition("=")
         h = read_history(path + "/history.csv")
+        if at:
+            later = h["tau"] >= float(tau0)
+            h = {key: values[later] for key, values in h.items()}
+            h["tau"] = h["tau"] - float(tau0)
         if args.tau:
             shown = (h["tau"] >= args.tau[0]) & (h["tau"] <= args.tau[1])
             h = {key: values[shown] for key, values in h.items()}
