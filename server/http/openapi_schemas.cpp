@@ -165,7 +165,7 @@ const std::vector<std::string> kOutcomeKinds = {"hold", "end"};
 const std::vector<std::string> kClassifications = {
     "settled", "converging", "diverging", "departed", "undetermined", "flow-diverged"};
 const std::vector<std::string> kBranches = {
-    "symmetric", "port-burst", "starboard-burst", "trimmed", "unknown"};
+    "symmetric", "port-burst", "starboard-burst", "both-burst", "trimmed", "unknown"};
 
 json ref(const std::string& name) { return {{"$ref", "#/components/schemas/" + name}}; }
 

@@ -386,6 +386,7 @@ void judge_branch(std::span<const StepRecord> w, const EquilibriumSettings& s, O
   const std::optional<double> port = o.breakdown_port_x;
   const std::optional<double> starboard = o.breakdown_starboard_x;
   int by_breakdown = 0;
+  bool both_burst_apart = false;
   std::string breakdown_text;
   if (!port && !starboard) {
     breakdown_text = "no breakdown over the wing in the window: judged from phi alone";
@@ -396,6 +397,7 @@ void judge_branch(std::span<const StepRecord> w, const EquilibriumSettings& s, O
                        num(*starboard) + " x/c_r within " + num(s.breakdown_tolerance);
     } else {
       by_breakdown = diff < 0.0 ? 1 : -1;
+      both_burst_apart = true;
       breakdown_text = std::string(diff < 0.0 ? "port" : "starboard") +
                        " breaks down upstream: port " + num(*port) + ", starboard " +
                        num(*starboard) + " x/c_r";
@@ -409,6 +411,11 @@ void judge_branch(std::span<const StepRecord> w, const EquilibriumSettings& s, O
   if (by_phi != 0 && by_breakdown != 0 && by_phi != by_breakdown) {
     o.branch = Branch::kUnknown;
     o.rule += "; branch unknown: roll angle and breakdown name opposite sides: " + why;
+    return;
+  }
+  if (by_phi == 0 && both_burst_apart) {
+    o.branch = Branch::kBothBurst;
+    o.rule += "; branch both-burst: " + why;
     return;
   }
   const int side = by_phi != 0 ? by_phi : by_breakdown;
@@ -505,6 +512,8 @@ std::string to_string(Branch branch) {
       return "port-burst";
     case Branch::kStarboardBurst:
       return "starboard-burst";
+    case Branch::kBothBurst:
+      return "both-burst";
     case Branch::kTrimmed:
       return "trimmed";
     case Branch::kUnknown:

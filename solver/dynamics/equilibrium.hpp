@@ -38,7 +38,11 @@
 // side or none, and
 //   symmetric  neither names a side: |phi_eq| < `symmetric_tolerance` and the breakdown is
 //              symmetric (both sides intact, or both burst within `breakdown_tolerance` x/c_r);
-//   port-burst / starboard-burst  the side that they name; unknown if they name opposite sides.
+//   port-burst / starboard-burst  the side that they name; unknown if they name opposite sides;
+//   both-burst  |phi_eq| < `symmetric_tolerance` with both cores burst over the wing, more than
+//              `breakdown_tolerance` apart: neither the symmetric state nor the one-sided burst
+//              equilibria, but a state between them (the Roe-MUSCL wing on `paper` settles at
+//              +2.7 deg so, docs/validation.md); the sign of phi_eq tells which side is up.
 // Sign convention (testcase.md 1 and 2): phi is right-handed about +x with y to starboard and z
 // up, so phi > 0 lifts the starboard wing and lowers the port wing. The free stream then has a
 // body-axis component u sin(alpha) sin(phi) along +y: it blows from port to starboard, the port
@@ -86,10 +90,10 @@ struct EquilibriumSettings {
 
 enum class OutcomeKind { kHold, kEnd };
 enum class Classification { kSettled, kConverging, kDiverging, kDeparted, kUndetermined };
-enum class Branch { kSymmetric, kPortBurst, kStarboardBurst, kTrimmed, kUnknown };
+enum class Branch { kSymmetric, kPortBurst, kStarboardBurst, kBothBurst, kTrimmed, kUnknown };
 
 // "hold", "end"; "settled", "converging", "diverging", "departed", "undetermined"; "symmetric",
-// "port-burst", "starboard-burst", "trimmed", "unknown".
+// "port-burst", "starboard-burst", "both-burst", "trimmed", "unknown".
 std::string to_string(OutcomeKind kind);
 std::string to_string(Classification classification);
 std::string to_string(Branch branch);

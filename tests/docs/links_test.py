@@ -14,8 +14,9 @@ import sys
 LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
 
 
-def prose(text):
-    """The text outside code: fenced blocks, indented blocks after a blank line, code spans."""
+def prose(text, keep_code_spans=False):
+    """The text outside code: fenced blocks, indented blocks after a blank line, and code spans
+    unless keep_code_spans (a heading's id keeps their text)."""
     lines, fenced, indented, previous_blank = [], False, False, True
     for line in text.splitlines():
         if line.lstrip().startswith("```"):
@@ -27,7 +28,7 @@ def prose(text):
         indented = is_code or (indented and not line.strip())
         previous_blank = not line.strip()
         if not is_code:
-            lines.append(re.sub(r"`[^`]*`", "", line))
+            lines.append(line.replace("`", "") if keep_code_spans else re.sub(r"`[^`]*`", "", line))
     return lines
 
 
@@ -36,7 +37,7 @@ def anchors(path):
     hyphens, a repeated id numbered."""
     seen = {}
     with open(path, encoding="utf-8") as f:
-        for line in prose(f.read()):
+        for line in prose(f.read(), keep_code_spans=True):
             heading = re.match(r"#{1,6}\s+(.*?)\s*#*\s*$", line)
             if not heading:
                 continue

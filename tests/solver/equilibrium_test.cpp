@@ -64,6 +64,7 @@ TEST(Equilibrium, NamesAreTheServiceStrings) {
   EXPECT_EQ(to_string(Branch::kSymmetric), "symmetric");
   EXPECT_EQ(to_string(Branch::kPortBurst), "port-burst");
   EXPECT_EQ(to_string(Branch::kStarboardBurst), "starboard-burst");
+  EXPECT_EQ(to_string(Branch::kBothBurst), "both-burst");
   EXPECT_EQ(to_string(Branch::kTrimmed), "trimmed");
   EXPECT_EQ(to_string(Branch::kUnknown), "unknown");
   EXPECT_EQ(to_string(OutcomeKind::kHold), "hold");
@@ -140,6 +141,35 @@ TEST(Equilibrium, WithoutBreakdownTheBranchIsJudgedFromPhiAlone) {
         return Breakdown{0.7, 0.72};
       });
   EXPECT_EQ(classify_equilibria(both, {}).back().branch, Branch::kSymmetric);
+}
+
+// Both cores burst, the windward one further upstream, at a small roll angle: the state the
+// 2 deg bump leaves the Roe-MUSCL wing in on paper (phi 2.72, port 0.618, starboard 0.708 c_r)
+// is neither the symmetric one nor the one-sided burst equilibrium. Past symmetric_tolerance
+// the roll angle names the side, whatever bursts.
+TEST(Equilibrium, BothCoresBurstApartNearZeroIsTheBothBurstBranch) {
+  const auto at = [](double phi, std::optional<double> port, std::optional<double> starboard) {
+    return classify_equilibria(history(
+                                   100.0,
+                                   [phi](double) { return phi; },
+                                   [](double) { return 0.0; },
+                                   [port, starboard](double) {
+                                     return Breakdown{port, starboard};
+                                   }),
+                               {})
+        .back();
+  };
+  const Outcome up = at(2.72, 0.618, 0.708);
+  EXPECT_EQ(up.branch, Branch::kBothBurst) << up.rule;
+  EXPECT_NE(up.rule.find("branch both-burst: |phi_eq| 2.72 deg < 5 deg; port breaks down "
+                         "upstream: port 0.618, starboard 0.708"),
+            std::string::npos)
+      << up.rule;
+  EXPECT_EQ(at(-2.72, 0.708, 0.618).branch, Branch::kBothBurst);
+  EXPECT_EQ(at(9.4, 0.52, 0.9).branch, Branch::kPortBurst);
+  EXPECT_EQ(at(-9.4, 0.9, 0.52).branch, Branch::kStarboardBurst);
+  EXPECT_EQ(at(2.72, 0.618, 0.66).branch, Branch::kSymmetric);  // within breakdown_tolerance
+  EXPECT_EQ(at(2.72, 0.618, std::nullopt).branch, Branch::kPortBurst);
 }
 
 TEST(Equilibrium, DampedOscillationConvergesAndTheFitRecoversItsParameters) {
