@@ -9,8 +9,8 @@
 // The faces are taken a row at a time, a row being the faces of one direction side by side along
 // i, whose stencils' cells are neighbours in storage: four faces at a time in lanes
 // (core/lanes.hpp), with the one-face kernels' operations in their order, so that each face's
-// flux has the same bits as from those kernels (the central flux of every scheme and the JST
-// dissipation; the other dissipations run face by face).
+// flux has the same bits as from those kernels (the central flux of every scheme, the JST and
+// the upwind dissipations; the jst-matrix dissipation runs face by face).
 // Each cell's sum is taken in one fixed order, (i faces + j faces) + k faces, from fluxes that
 // are pure functions of the state, so the result does not depend on the number of threads
 // (a thread's first k-face plane is its neighbour's last, computed again, bit for bit).
@@ -304,7 +304,7 @@ void jst_dissipative_row(const FlowLevel& L,
 // The scalar scheme's coefficient, shared out over the waves by |A| of the face's average state.
 template <int D>
 void dissipative_face(
-    const FlowLevel& L, const flux::JstMatrix& s, int t, int a, int b, const Cons*, Cons& out) {
+    const FlowLevel& L, const flux::JstMatrix& s, int t, int a, int b, Cons& out) {
   const Vec3& S = Axis<D>::face(L.block.metrics, t, a, b);
   if (S.isZero(0.0) || is_wall<D>(L, t, a, b)) {
     out = Cons();
@@ -325,40 +325,52 @@ void dissipative_face(
                                      L.gas);
 }
 
-// The upwind scheme's dissipation: the central flux minus Roe's flux of the (MUSCL) face states.
-// known_central is the face's central flux where the sweep has already computed it, else null.
+// The upwind scheme's dissipation of a row, four faces at a time: the central flux minus Roe's
+// flux of the (MUSCL) face states, the same bits as roe_flux and muscl_face_states of each face,
+// and zero on walls and collapsed faces. With `convective` the row's central fluxes are already
+// in `out`, and off walls and collapsed faces they are the ones this takes.
 template <int D>
-void dissipative_face(const FlowLevel& L,
-                      const flux::Upwind& s,
-                      int t,
-                      int a,
-                      int b,
-                      const Cons* known_central,
-                      Cons& out) {
-  const Vec3& S = Axis<D>::face(L.block.metrics, t, a, b);
-  if (S.isZero(0.0) || is_wall<D>(L, t, a, b)) {
-    out = Cons();
-    return;
-  }
-  const double g = Axis<D>::speed(L.block, t, a, b);
-  const Prim& w_l = at<Field<Prim>, D>(L.W, t - 1, a, b);
-  const Prim& w_r = at<Field<Prim>, D>(L.W, t, a, b);
-  Cons central;
-  if (known_central) {
-    central = *known_central;
-  } else {
-    central_face<D>(L, t, a, b, S, g, central);
-  }
-  if (s.first_order) {
-    out = central - flux::roe_flux(w_l, w_r, S, g, L.gas, s.roe);
-    return;
-  }
-  const auto [face_l, face_r] = flux::muscl_face_states(at<Field<Prim>, D>(L.W, t - 2, a, b),
-                                                        w_l,
-                                                        w_r,
-                                                        at<Field<Prim>, D>(L.W, t + 1, a, b),
-                                                        s.muscl);
-  out = central - flux::roe_flux(face_l, face_r, S, g, L.gas, s.roe);
+void upwind_dissipative_row(const FlowLevel& L,
+                            const flux::Upwind& s,
+                            const FaceRow<D>& row,
+                            bool convective,
+                            FaceFluxes* out) {
+  // The stencil's cells, from two below the face to one above it.
+  std::array<const Prim*, 4> w;
+  for (int m = 0; m < 4; ++m) w[m] = row.cells(L.W, m - 2);
+  const Cons* u_l = row.cells(L.U, -1);
+  const Cons* u_r = row.cells(L.U, 0);
+  const Vec3* S = &Axis<D>::face(L.block.metrics, row.t, row.a, row.b);
+  const bool moving = !L.block.face_speed.empty();
+  const double* g =
+      moving ? &at<Array3<double>, D>(Axis<D>::speeds(L.block), row.t, row.a, row.b) : nullptr;
+  for_lane_groups(row.count, [&](const auto lanes) {
+    const int n = lanes.first;
+    const Vec3Lanes area{{lanes.of(S + n, 0), lanes.of(S + n, 1), lanes.of(S + n, 2)}};
+    const LaneMask open = open_faces(L, row, lanes, area);
+    const Lanes speed = moving ? lanes.of(g + n) : broadcast(0.0);
+    const Vec5Lanes w_l = lanes.state(w[1] + n);
+    const Vec5Lanes w_r = lanes.state(w[2] + n);
+    const auto central_of = [&](int l) { return out[lanes.face(l)].convective.q.data(); };
+    const Vec5Lanes central =
+        convective ? transpose_records(central_of(0), central_of(1), central_of(2), central_of(3))
+                   : flux::jst_central_flux(
+                         lanes.of(u_l + n, 4), w_l, lanes.of(u_r + n, 4), w_r, area, speed);
+    Vec5Lanes roe;
+    if (s.first_order) {
+      roe = flux::roe_flux(w_l, w_r, area, speed, L.gas, s.roe);
+    } else {
+      const flux::FaceStateLanes face =
+          flux::muscl_face_states(lanes.state(w[0] + n), w_l, w_r, lanes.state(w[3] + n), s.muscl);
+      roe = flux::roe_flux(face.left, face.right, area, speed, L.gas, s.roe);
+    }
+    for (int v = 0; v < 5; ++v) {
+      const Lanes q = open ? central[v] - roe[v] : broadcast(0.0);
+      for (int l = 0; l < kLanes; ++l) {
+        if (lanes.stored(l)) out[n + l].dissipative.q[v] = q[l];
+      }
+    }
+  });
 }
 
 // Per-thread face buffers, kept between sweeps so that no sweep allocates.
@@ -393,7 +405,8 @@ void sweep_with(const FlowLevel& L, bool convective, const S* dissipation, CellF
   const int nk = L.block.ck();
   const bool periodic_j = Axis<1>::periodic(L.bc);
   // The fluxes of a row of `count` faces into f[0 .. count - 1] (FaceRow); a convective part not
-  // asked for is zero. The JST dissipation runs a row at a time, the other schemes' face by face.
+  // asked for is zero. The JST and upwind dissipations run a row at a time, jst-matrix's face by
+  // face.
   const auto face_row =
       [&]<int D>(std::integral_constant<int, D>, int t, int a, int b, int count, FaceFluxes* f) {
         const FaceRow<D> row{t, a, b, count};
@@ -404,13 +417,11 @@ void sweep_with(const FlowLevel& L, bool convective, const S* dissipation, CellF
         }
         if constexpr (Dissipative && std::is_same_v<S, flux::Jst>) {
           jst_dissipative_row(L, *dissipation, row, f);
+        } else if constexpr (Dissipative && std::is_same_v<S, flux::Upwind>) {
+          upwind_dissipative_row(L, *dissipation, row, convective, f);
         } else if constexpr (Dissipative) {
           for (int n = 0; n < count; ++n) {
-            // Off walls and collapsed faces the convective flux is the central one, which the
-            // upwind dissipation would otherwise compute again.
-            const Cons* central = convective ? &f[n].convective : nullptr;
-            dissipative_face<D>(
-                L, *dissipation, row.t_of(n), row.a_of(n), b, central, f[n].dissipative);
+            dissipative_face<D>(L, *dissipation, row.t_of(n), row.a_of(n), b, f[n].dissipative);
           }
         }
       };

@@ -25,6 +25,7 @@
 #include <string>
 #include <utility>
 
+#include "core/lanes.hpp"
 #include "core/state.hpp"
 
 namespace rollsim::flux {
@@ -57,11 +58,23 @@ inline double van_albada(double d_minus, double d_plus, double epsilon) {
   return std::max((2.0 * d_minus * d_plus + epsilon) / denominator, 0.0);
 }
 
+// The same for four faces in lanes, the zero denominator's lanes selected instead of branched
+// to (they divide by 1, not 0, so that no lane raises FE_INVALID).
+inline Lanes van_albada(Lanes d_minus, Lanes d_plus, double epsilon) {
+  const Lanes denominator = d_minus * d_minus + d_plus * d_plus + epsilon;
+  const LaneMask none = denominator == 0.0;
+  const Lanes s = (2.0 * d_minus * d_plus + epsilon) / (none ? broadcast(1.0) : denominator);
+  return none ? broadcast(0.0) : larger(s, broadcast(0.0));  // std::max(s, 0.0)'s rule
+}
+
 // Limited increment from a cell value to its face value: d_face is the difference across the
 // face (w_{i+1} - w_i for the left state), d_away the one on the cell's other side
 // (w_i - w_{i-1}). Odd in its arguments: (-a, -b) gives exactly minus the increment of (a, b).
-inline double muscl_increment(double d_away, double d_face, const MusclCoeffs& c) {
-  const double s = van_albada(d_away, d_face, c.epsilon);
+// One formula for one face (T = double) and four in lanes (T = Lanes), so that a lane has the
+// one face's bits.
+template <class T>
+[[gnu::always_inline]] inline T muscl_increment(T d_away, T d_face, const MusclCoeffs& c) {
+  const T s = van_albada(d_away, d_face, c.epsilon);
   return 0.25 * s * ((1.0 - c.kappa * s) * d_away + (1.0 + c.kappa * s) * d_face);
 }
 
@@ -76,6 +89,27 @@ inline std::pair<Prim, Prim> muscl_face_states(
     right[v] -= muscl_increment(wp2[v] - wp1[v], d_face, c);
   }
   return {left, right};
+}
+
+// The face states of four faces at once (tests/solver/muscl_test.cpp: each lane has the one-face
+// kernel's bits).
+struct FaceStateLanes {
+  Vec5Lanes left;
+  Vec5Lanes right;
+};
+
+inline FaceStateLanes muscl_face_states(const Vec5Lanes& wm1,
+                                        const Vec5Lanes& w0,
+                                        const Vec5Lanes& wp1,
+                                        const Vec5Lanes& wp2,
+                                        const MusclCoeffs& c) {
+  FaceStateLanes face;
+  for (int v = 0; v < 5; ++v) {
+    const Lanes d_face = wp1[v] - w0[v];
+    face.left.c[v] = w0[v] + muscl_increment(w0[v] - wm1[v], d_face, c);
+    face.right.c[v] = wp1[v] - muscl_increment(wp2[v] - wp1[v], d_face, c);
+  }
+  return face;
 }
 
 }  // namespace rollsim::flux

@@ -20,6 +20,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/lanes.hpp"
 #include "core/state.hpp"
 #include "core/vec3.hpp"
 
@@ -106,6 +107,104 @@ inline Cons roe_flux(const Prim& left,
   const Cons central = euler_flux(left, area, grid_normal_speed, gas) +
                        euler_flux(right, area, grid_normal_speed, gas);
   return 0.5 * central - (0.5 * A) * Cons(mass, momentum, energy);
+}
+
+// Four faces at once, lane by lane the same operations in the same order as the one-face
+// kernels above, so that each lane gives their bits (tests/solver/roe_test.cpp). Harten's branch
+// is a select of both sides.
+inline Lanes harten_abs(Lanes lambda, Lanes delta) {
+  const Lanes a = magnitude(lambda);
+  return a < delta ? (a * a + delta * delta) / (2.0 * delta) : a;
+}
+
+// euler_flux of four primitive states.
+inline Vec5Lanes euler_flux(const Vec5Lanes& w,
+                            const Vec3Lanes& area,
+                            Lanes grid_normal_speed,
+                            const Gas& gas) {
+  const Lanes rho = w[0];
+  const Lanes p = w[4];
+  const Vec3Lanes vel{{w[1], w[2], w[3]}};
+  const Lanes V = dot(vel, area);
+  const Lanes V_rel = V - grid_normal_speed;
+  const Lanes rho_E = p / (gas.gamma - 1.0) + 0.5 * rho * dot(vel, vel);
+  Vec5Lanes f;
+  f.c[0] = rho * V_rel;
+  for (int d = 0; d < 3; ++d) f.c[1 + d] = rho * V_rel * vel[d] + p * area[d];
+  f.c[4] = rho_E * V_rel + p * V;
+  return f;
+}
+
+// Roe's flux of four faces; a collapsed face's lane is zero (it divides by 1 instead of its zero
+// area, so that no lane raises FE_INVALID).
+inline Vec5Lanes roe_flux(const Vec5Lanes& left,
+                          const Vec5Lanes& right,
+                          const Vec3Lanes& area,
+                          Lanes grid_normal_speed,
+                          const Gas& gas,
+                          const RoeCoeffs& coeffs) {
+  const Lanes A = square_root(dot(area, area));
+  const LaneMask collapsed = A == 0.0;
+  const Lanes divisor = collapsed ? broadcast(1.0) : A;
+  const Vec3Lanes n{{area[0] / divisor, area[1] / divisor, area[2] / divisor}};
+  const Lanes V_grid = grid_normal_speed / divisor;
+
+  const Vec3Lanes vel_l{{left[1], left[2], left[3]}};
+  const Vec3Lanes vel_r{{right[1], right[2], right[3]}};
+  const Lanes sl = square_root(left[0]);
+  const Lanes sr = square_root(right[0]);
+  const Lanes wl = sl / (sl + sr);
+  const Lanes wr = sr / (sl + sr);
+  const double enthalpy_factor = gas.gamma / (gas.gamma - 1.0);
+  const Lanes H_l = enthalpy_factor * left[4] / left[0] + 0.5 * dot(vel_l, vel_l);
+  const Lanes H_r = enthalpy_factor * right[4] / right[0] + 0.5 * dot(vel_r, vel_r);
+  const Lanes rho = sl * sr;
+  const Vec3Lanes u{{wl * vel_l[0] + wr * vel_r[0],
+                     wl * vel_l[1] + wr * vel_r[1],
+                     wl * vel_l[2] + wr * vel_r[2]}};
+  const Lanes H = wl * H_l + wr * H_r;
+  const Lanes q2 = dot(u, u);
+  const Lanes c2 = (gas.gamma - 1.0) * (H - 0.5 * q2);
+  const Lanes c = square_root(c2);
+  const Lanes V = dot(u, n);
+  const Lanes V_rel = V - V_grid;
+
+  const Lanes d_rho = right[0] - left[0];
+  const Lanes d_p = right[4] - left[4];
+  const Vec3Lanes d_u = vel_r - vel_l;
+  const Lanes d_V = dot(d_u, n);
+  const Lanes alpha_1 = (d_p - rho * c * d_V) / (2.0 * c2);
+  const Lanes alpha_5 = (d_p + rho * c * d_V) / (2.0 * c2);
+  const Lanes alpha_2 = d_rho - d_p / c2;
+
+  const Lanes delta = coeffs.entropy_fix * (magnitude(V_rel) + c);
+  const Lanes l1 = harten_abs(V_rel - c, delta);
+  const Lanes l5 = harten_abs(V_rel + c, delta);
+  const Lanes l2 = magnitude(V_rel);
+
+  const Lanes a1 = l1 * alpha_1;
+  const Lanes a5 = l5 * alpha_5;
+  const Lanes a2 = l2 * alpha_2;
+  const Lanes mass = a1 + a5 + a2;
+  Lanes momentum[3];
+  for (int d = 0; d < 3; ++d) {
+    const Lanes d_u_tangential = d_u[d] - d_V * n[d];
+    momentum[d] =
+        a1 * (u[d] - c * n[d]) + a5 * (u[d] + c * n[d]) + a2 * u[d] + l2 * rho * d_u_tangential;
+  }
+  const Lanes energy =
+      a1 * (H - c * V) + a5 * (H + c * V) + a2 * 0.5 * q2 + l2 * rho * (dot(u, d_u) - V * d_V);
+
+  const Vec5Lanes flux_l = euler_flux(left, area, grid_normal_speed, gas);
+  const Vec5Lanes flux_r = euler_flux(right, area, grid_normal_speed, gas);
+  const Lanes half_area = 0.5 * A;
+  const Lanes waves[5] = {mass, momentum[0], momentum[1], momentum[2], energy};
+  Vec5Lanes f;
+  for (int v = 0; v < 5; ++v) {
+    const Lanes roe = 0.5 * (flux_l[v] + flux_r[v]) - half_area * waves[v];
+    f.c[v] = collapsed ? broadcast(0.0) : roe;
+  }
+  return f;
 }
 
 }  // namespace rollsim::flux

@@ -111,9 +111,11 @@ TEST_P(FineResidual, IsTheResidualTheNextCycleReturns) {
 INSTANTIATE_TEST_SUITE_P(Schemes, FineResidual, kSchemesAndSmoothers, scheme_case_name);
 
 // The fluxes of face t of line (a, b) in direction D from the one-face kernels, as the sweep
-// took them face by face before it took them a row at a time in lanes.
-template <int D>
-sweep_detail::FaceFluxes one_face(const FlowLevel& L, const flux::Jst& s, int t, int a, int b) {
+// took them face by face before it took them a row at a time in lanes: the central flux, or a
+// wall's pressure flux, and the dissipation `dissipation(central)` off walls and collapsed faces.
+template <int D, class DissipationFn>
+sweep_detail::FaceFluxes one_face(
+    const FlowLevel& L, int t, int a, int b, const DissipationFn& dissipation) {
   using namespace sweep_detail;
   FaceFluxes f;
   const Vec3& S = Axis<D>::face(L.block.metrics, t, a, b);
@@ -125,14 +127,41 @@ sweep_detail::FaceFluxes one_face(const FlowLevel& L, const flux::Jst& s, int t,
     return f;
   }
   central_face<D>(L, t, a, b, S, g, f.convective);
-  f.dissipative = flux::jst_dissipation(s.coeffs,
-                                        face_phi<D>(L, t, a, b),
-                                        s.pressure_sensor ? face_sensor<D>(L, t, a, b) : 1.0,
-                                        at<Field<Cons>, D>(L.U, t - 2, a, b),
-                                        at<Field<Cons>, D>(L.U, t - 1, a, b),
-                                        at<Field<Cons>, D>(L.U, t, a, b),
-                                        at<Field<Cons>, D>(L.U, t + 1, a, b));
+  f.dissipative = dissipation(f.convective, S, g);
   return f;
+}
+
+// The JST dissipation of face t from jst_dissipation with face_phi and face_sensor.
+template <int D>
+sweep_detail::FaceFluxes one_face(const FlowLevel& L, const flux::Jst& s, int t, int a, int b) {
+  using namespace sweep_detail;
+  return one_face<D>(L, t, a, b, [&](const Cons&, const Vec3&, double) {
+    return flux::jst_dissipation(s.coeffs,
+                                 face_phi<D>(L, t, a, b),
+                                 s.pressure_sensor ? face_sensor<D>(L, t, a, b) : 1.0,
+                                 at<Field<Cons>, D>(L.U, t - 2, a, b),
+                                 at<Field<Cons>, D>(L.U, t - 1, a, b),
+                                 at<Field<Cons>, D>(L.U, t, a, b),
+                                 at<Field<Cons>, D>(L.U, t + 1, a, b));
+  });
+}
+
+// The upwind dissipation of face t: the central flux minus roe_flux of the two cells' states or
+// of muscl_face_states.
+template <int D>
+sweep_detail::FaceFluxes one_face(const FlowLevel& L, const flux::Upwind& s, int t, int a, int b) {
+  using namespace sweep_detail;
+  return one_face<D>(L, t, a, b, [&](const Cons& central, const Vec3& S, double g) {
+    const Prim& w_l = at<Field<Prim>, D>(L.W, t - 1, a, b);
+    const Prim& w_r = at<Field<Prim>, D>(L.W, t, a, b);
+    if (s.first_order) return central - flux::roe_flux(w_l, w_r, S, g, L.gas, s.roe);
+    const auto [face_l, face_r] = flux::muscl_face_states(at<Field<Prim>, D>(L.W, t - 2, a, b),
+                                                          w_l,
+                                                          w_r,
+                                                          at<Field<Prim>, D>(L.W, t + 1, a, b),
+                                                          s.muscl);
+    return central - flux::roe_flux(face_l, face_r, S, g, L.gas, s.roe);
+  });
 }
 
 Array3<double> random_speeds(const Array3<Vec3>& faces, std::mt19937& rng) {
@@ -142,6 +171,55 @@ Array3<double> random_speeds(const Array3<Vec3>& faces, std::mt19937& rng) {
     speeds.data()[f] = fraction(rng) * faces.data()[f].norm();
   }
   return speeds;
+}
+
+void move_faces_at_random(FlowLevel& L, std::mt19937& rng) {
+  const grid::Metrics& m = L.block.metrics;
+  L.block.face_speed = grid::FaceScalars{
+      random_speeds(m.face_i, rng), random_speeds(m.face_j, rng), random_speeds(m.face_k, rng)};
+}
+
+// The cells of L whose convective and dissipative sums from the sweep (of the parts asked for)
+// differ from those of the one-face kernels of `scheme` summed in the sweep's order; the slip
+// walls among the faces are counted into `walls`.
+template <class Scheme>
+int cells_differing_from_one_face_sums(const FlowLevel& L,
+                                       const Scheme& scheme,
+                                       ResidualParts parts,
+                                       int& walls) {
+  const int ni = L.block.ci();
+  const int nj = L.block.cj();
+  const int nk = L.block.ck();
+  Array3<Cons> Q(ni, nj, nk, Cons());
+  Array3<Cons> D(ni, nj, nk, Cons());
+  sweep_residual(L, parts, [&](int i, int j, int k, const Cons& q, const Cons& d) {
+    Q(i, j, k) = q;
+    D(i, j, k) = d;
+  });
+  const bool periodic = L.bc.j == bc::Side::kPeriodic;
+  int differing = 0;
+  walls = 0;
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < nj; ++j) {
+      for (int i = 0; i < ni; ++i) {
+        const auto i0 = one_face<0>(L, scheme, i, j, k);
+        const auto i1 = one_face<0>(L, scheme, i + 1, j, k);
+        const auto j0 = one_face<1>(L, scheme, j, i, k);
+        const auto j1 = one_face<1>(L, scheme, periodic && j == nj - 1 ? 0 : j + 1, i, k);
+        const auto k0 = one_face<2>(L, scheme, k, i, j);
+        const auto k1 = one_face<2>(L, scheme, k + 1, i, j);
+        const Cons q = ((i1.convective - i0.convective) + (j1.convective - j0.convective)) +
+                       (k1.convective - k0.convective);
+        const Cons d = ((i1.dissipative - i0.dissipative) + (j1.dissipative - j0.dissipative)) +
+                       (k1.dissipative - k0.dissipative);
+        const bool same_q = !parts.convective || Q(i, j, k) == q;
+        const bool same_d = !parts.dissipative || D(i, j, k) == d;
+        differing += same_q && same_d ? 0 : 1;
+        walls += k == 0 && sweep_detail::is_wall<2>(L, 0, i, j) ? 1 : 0;
+      }
+    }
+  }
+  return differing;
 }
 
 // The sweep takes its faces a row at a time, four in lanes: each cell's convective and
@@ -159,47 +237,40 @@ TEST(Sweep, RowsOfFacesInLanesGiveTheOneFaceKernelsBits) {
     for (const bool sensor : {true, false}) {
       SCOPED_TRACE(std::string(moving ? "moving" : "fixed") + (sensor ? ", sensor" : ", nu = 1"));
       FlowLevel L = mg.finest();
-      if (moving) {
-        const grid::Metrics& m = L.block.metrics;
-        L.block.face_speed = grid::FaceScalars{random_speeds(m.face_i, rng),
-                                               random_speeds(m.face_j, rng),
-                                               random_speeds(m.face_k, rng)};
-      }
+      if (moving) move_faces_at_random(L, rng);
       flux::Jst& scheme = std::get<flux::Jst>(L.scheme);
       scheme.pressure_sensor = sensor;
       update_time_step(L, 1.0);
-      const int ni = L.block.ci();
-      const int nj = L.block.cj();
-      const int nk = L.block.ck();
-      Array3<Cons> Q(ni, nj, nk, Cons());
-      Array3<Cons> D(ni, nj, nk, Cons());
-      sweep_residual(L, {}, [&](int i, int j, int k, const Cons& q, const Cons& d) {
-        Q(i, j, k) = q;
-        D(i, j, k) = d;
-      });
-      const bool periodic = L.bc.j == bc::Side::kPeriodic;
-      int differing = 0;
       int walls = 0;
-      for (int k = 0; k < nk; ++k) {
-        for (int j = 0; j < nj; ++j) {
-          for (int i = 0; i < ni; ++i) {
-            const auto i0 = one_face<0>(L, scheme, i, j, k);
-            const auto i1 = one_face<0>(L, scheme, i + 1, j, k);
-            const auto j0 = one_face<1>(L, scheme, j, i, k);
-            const auto j1 = one_face<1>(L, scheme, periodic && j == nj - 1 ? 0 : j + 1, i, k);
-            const auto k0 = one_face<2>(L, scheme, k, i, j);
-            const auto k1 = one_face<2>(L, scheme, k + 1, i, j);
-            const Cons q = ((i1.convective - i0.convective) + (j1.convective - j0.convective)) +
-                           (k1.convective - k0.convective);
-            const Cons d = ((i1.dissipative - i0.dissipative) + (j1.dissipative - j0.dissipative)) +
-                           (k1.dissipative - k0.dissipative);
-            differing += Q(i, j, k) == q && D(i, j, k) == d ? 0 : 1;
-            walls += k == 0 && sweep_detail::is_wall<2>(L, 0, i, j) ? 1 : 0;
-          }
-        }
-      }
-      EXPECT_EQ(differing, 0);
+      EXPECT_EQ(cells_differing_from_one_face_sums(L, scheme, {}, walls), 0);
       EXPECT_GT(walls, 0);
+    }
+  }
+}
+
+// The same for Roe's flux of the MUSCL face states (the finest level) and of the cells' own
+// states (first order, the coarse levels), with the central flux the convective part's or, when
+// the sweep asks for the dissipation alone, the upwind row's own.
+TEST(Sweep, RowsOfRoeMusclFacesInLanesGiveTheOneFaceKernelsBits) {
+  time::Multigrid mg = tiny_multigrid(SchemeCase{"roe_muscl", SchemeKind::kRoeMuscl},
+                                      bc::c_o_boundaries(),
+                                      free_stream_state(0.5, 17.0, 0.0, Gas{}));
+  for (int cycle = 0; cycle < 5; ++cycle) mg.cycle();
+  std::mt19937 rng(31);
+  for (const bool moving : {false, true}) {
+    for (const bool first_order : {false, true}) {
+      for (const bool convective : {true, false}) {
+        SCOPED_TRACE(std::string(moving ? "moving" : "fixed") +
+                     (first_order ? ", first order" : ", MUSCL") +
+                     (convective ? ", both parts" : ", dissipation alone"));
+        FlowLevel L = mg.finest();
+        if (moving) move_faces_at_random(L, rng);
+        flux::Upwind& scheme = std::get<flux::Upwind>(L.scheme);
+        scheme.first_order = first_order;
+        int walls = 0;
+        EXPECT_EQ(cells_differing_from_one_face_sums(L, scheme, {convective, true}, walls), 0);
+        EXPECT_GT(walls, 0);
+      }
     }
   }
 }

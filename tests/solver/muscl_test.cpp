@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 #include <random>
@@ -13,8 +16,12 @@
 #include <tuple>
 #include <vector>
 
+#include "random_states.hpp"
+
 namespace rollsim::flux {
 namespace {
+
+using rollsim::testing::random_prim;
 
 // Cell values w_i = a + b i, variable by variable, with mixed signs and a zero slope.
 Prim linear(double i) {
@@ -215,6 +222,57 @@ TEST(Muscl, ValidateRejectsOutOfRangeCoefficientsNamingTheField) {
   EXPECT_NE(message(MusclCoeffs{1e-12, 1.5}).find("numerics.muscl.kappa"), std::string::npos);
   EXPECT_NE(message(MusclCoeffs{1e-12, std::nan("")}).find("numerics.muscl.kappa"),
             std::string::npos);
+}
+
+// The sweep reconstructs four faces at once: each lane gets exactly the one-face kernel's bits,
+// whatever the other lanes hold, for every kappa and with eps = 0, at extrema (s = 0), on uniform
+// stencils (with eps = 0 van Albada's denominator is zero) and on smooth and random data.
+TEST(Muscl, FaceStatesOfFourFacesAreEachFacesOwn) {
+  std::mt19937 rng(41);
+  const std::array<MusclCoeffs, 4> coeffs{
+      MusclCoeffs{}, MusclCoeffs{0.0, 1.0 / 3.0}, MusclCoeffs{1e-12, -1.0}, MusclCoeffs{0.0, 1.0}};
+  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  int extrema = 0;
+  int no_differences = 0;
+  for (int n = 0; n < 400; ++n) {
+    const MusclCoeffs& c = coeffs[n % coeffs.size()];
+    std::array<std::array<Prim, 4>, kLanes> stencils;
+    for (int l = 0; l < kLanes; ++l) {
+      std::array<Prim, 4>& w = stencils[l];
+      for (Prim& cell : w) cell = random_prim(rng);
+      if ((n + l) % 5 == 0) {  // smooth: linear in every variable
+        for (int m = 2; m < 4; ++m) w[m].q = w[1].q + (m - 1) * (w[1].q - w[0].q);
+      }
+      if ((n + l) % 7 == 0) w.fill(w[0]);      // uniform
+      if ((n + l) % 11 == 0) w[2].q = w[0].q;  // an extremum at each of the face's cells
+    }
+    const auto lanes_of = [&](int m) {
+      Vec5Lanes q{};
+      for (int v = 0; v < 5; ++v) {
+        for (int l = 0; l < kLanes; ++l) q.c[v][l] = stencils[l][m][v];
+      }
+      return q;
+    };
+    const FaceStateLanes face =
+        muscl_face_states(lanes_of(0), lanes_of(1), lanes_of(2), lanes_of(3), c);
+    for (int l = 0; l < kLanes; ++l) {
+      const std::array<Prim, 4>& w = stencils[l];
+      const auto [left, right] = muscl_face_states(w[0], w[1], w[2], w[3], c);
+      for (int v = 0; v < 5; ++v) {
+        EXPECT_EQ(bits(face.left[v][l]), bits(left[v])) << "lane " << l << ", component " << v;
+        EXPECT_EQ(bits(face.right[v][l]), bits(right[v])) << "lane " << l << ", component " << v;
+        const double d_minus = w[1][v] - w[0][v];
+        const double d_plus = w[2][v] - w[1][v];
+        if (d_minus * d_minus + d_plus * d_plus + c.epsilon == 0.0) {
+          ++no_differences;
+        } else if (van_albada(d_minus, d_plus, c.epsilon) == 0.0) {
+          ++extrema;
+        }
+      }
+    }
+  }
+  EXPECT_GT(extrema, 100);
+  EXPECT_GT(no_differences, 100);
 }
 
 }  // namespace

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -17,6 +20,7 @@ namespace rollsim::flux {
 namespace {
 
 using rollsim::testing::random_prim;
+using rollsim::testing::random_vector;
 
 const Gas kGas;
 
@@ -427,6 +431,98 @@ TEST(Roe, ValidateRejectsNegativeEntropyFixNamingTheField) {
   }
   EXPECT_THROW(validate(RoeCoeffs{std::nan("")}), std::invalid_argument);
   EXPECT_THROW(validate(RoeCoeffs{1.5}), std::invalid_argument);
+}
+
+// Harten's fix of four eigenvalues at once: each lane has the one-lambda bits on either side of
+// delta, at delta and with delta = 0.
+TEST(Roe, HartenFixOfFourEigenvaluesIsEachOnesOwn) {
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> d(-2.0, 2.0);
+  int fixed = 0;
+  int exact = 0;
+  for (int n = 0; n < 400; ++n) {
+    Lanes lambda;
+    Lanes delta;
+    for (int l = 0; l < kLanes; ++l) {
+      lambda[l] = d(rng);
+      delta[l] = (n + l) % 6 == 0 ? 0.0 : (n + l) % 6 == 1 ? std::abs(lambda[l]) : std::abs(d(rng));
+    }
+    const Lanes a = harten_abs(lambda, delta);
+    for (int l = 0; l < kLanes; ++l) {
+      const double alone = harten_abs(lambda[l], delta[l]);
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(a[l]), std::bit_cast<std::uint64_t>(alone));
+      (alone == std::abs(lambda[l]) ? exact : fixed) += 1;
+    }
+  }
+  EXPECT_GT(fixed, 100);
+  EXPECT_GT(exact, 100);
+}
+
+// The sweep takes Roe's flux of four faces at once: each lane gets exactly the one-face kernel's
+// bits, whatever the other lanes hold, on fixed and moving faces, collapsed faces (zero flux),
+// equal states, near-sonic faces where Harten's fix acts and faces where it does not, and with
+// the fix off.
+TEST(Roe, FluxOfFourFacesIsEachFacesOwn) {
+  std::mt19937 rng(47);
+  std::uniform_real_distribution<double> near_one(0.9, 1.1);
+  const std::array<RoeCoeffs, 3> coeffs{RoeCoeffs{}, RoeCoeffs{0.0}, RoeCoeffs{0.3}};
+  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  int entropy_fixed = 0;
+  int unfixed = 0;
+  int collapsed = 0;
+  for (int n = 0; n < 600; ++n) {
+    const RoeCoeffs& c = coeffs[n % coeffs.size()];
+    std::array<Prim, kLanes> left;
+    std::array<Prim, kLanes> right;
+    std::array<Vec3, kLanes> areas;
+    std::array<double, kLanes> speeds;
+    for (int l = 0; l < kLanes; ++l) {
+      areas[l] = (n + l) % 13 == 0 ? Vec3::Zero() : random_vector(rng);
+      speeds[l] = (n + l) % 3 == 0 ? 0.0 : 0.4 * areas[l].norm();
+      left[l] = random_prim(rng);
+      if ((n + l) % 4 == 1 && !areas[l].isZero(0.0)) {
+        // Normal velocity relative to the face about the speed of sound: a sonic point.
+        const Vec3 normal = areas[l].normalized();
+        const double V_grid = speeds[l] / areas[l].norm();
+        const Vec3 u = left[l].velocity();
+        const double V = near_one(rng) * sound_speed(left[l], kGas) + V_grid;
+        left[l] = Prim(left[l].rho(), u + (V - u.dot(normal)) * normal, left[l].p());
+        for (int v = 0; v < 5; ++v) right[l][v] = near_one(rng) * left[l][v];
+      } else {
+        right[l] = (n + l) % 7 == 0 ? left[l] : random_prim(rng);
+      }
+    }
+    const auto state = [](const std::array<Prim, kLanes>& w) {
+      Vec5Lanes q{};
+      for (int v = 0; v < 5; ++v) {
+        for (int l = 0; l < kLanes; ++l) q.c[v][l] = w[l][v];
+      }
+      return q;
+    };
+    const auto component = [&](int d) {
+      Lanes x;
+      for (int l = 0; l < kLanes; ++l) x[l] = areas[l][d];
+      return x;
+    };
+    const Vec3Lanes area{{component(0), component(1), component(2)}};
+    const Lanes g{speeds[0], speeds[1], speeds[2], speeds[3]};
+    const Vec5Lanes f = roe_flux(state(left), state(right), area, g, kGas, c);
+    for (int l = 0; l < kLanes; ++l) {
+      const Cons alone = roe_flux(left[l], right[l], areas[l], speeds[l], kGas, c);
+      for (int v = 0; v < 5; ++v) {
+        EXPECT_EQ(bits(f[v][l]), bits(alone[v])) << "lane " << l << ", component " << v;
+      }
+      if (areas[l].isZero(0.0)) {
+        ++collapsed;
+      } else if (c.entropy_fix > 0.0) {
+        const Cons no_fix = roe_flux(left[l], right[l], areas[l], speeds[l], kGas, RoeCoeffs{0.0});
+        (alone == no_fix ? unfixed : entropy_fixed) += 1;
+      }
+    }
+  }
+  EXPECT_GT(entropy_fixed, 100);
+  EXPECT_GT(unfixed, 100);
+  EXPECT_GT(collapsed, 100);
 }
 
 }  // namespace
