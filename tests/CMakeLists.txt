@@ -21,6 +21,7 @@ add_executable(rollsim_solver_tests
   solver/jst_test.cpp
   solver/level2_run_test.cpp
   solver/level2_test.cpp
+  solver/lu_sgs_test.cpp
   solver/metrics_test.cpp
   solver/muscl_test.cpp
   solver/residual_smoothing_test.cpp

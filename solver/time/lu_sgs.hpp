@@ -20,7 +20,11 @@
 // forcing and the physical-time terms), so the converged state is the scheme's; the implicit
 // operator only changes how fast it is reached. Cell (i, j, k)'s update depends only on those of
 // its lower (upper) neighbours, so the threads can share a sweep in slabs of k, pipelined over
-// the j planes, and the result is the same for any number of threads.
+// the j planes, and the result is the same for any number of threads. A row of cells along i
+// forms what does not wait on its own increments four cells at a time in lanes (the couplings in
+// j and k, across the O closure and the wake cut, the i neighbour's part of its coupling and the
+// diagonal) and runs only the recurrence along i cell by cell, each cell with the bits of the
+// one-cell arithmetic (time/lu_sgs_kernels.hpp).
 #pragma once
 
 #include "flow/flow_level.hpp"

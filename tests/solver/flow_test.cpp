@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <variant>
 
@@ -14,6 +15,7 @@
 #include "grid/c_o_grid.hpp"
 #include "grid/deformation.hpp"
 #include "scheme_cases.hpp"
+#include "time/lu_sgs.hpp"
 #include "time/multigrid.hpp"
 #include "time/rk5.hpp"
 #include "uniform_flow.hpp"
@@ -271,6 +273,140 @@ TEST(Sweep, RowsOfRoeMusclFacesInLanesGiveTheOneFaceKernelsBits) {
         EXPECT_EQ(cells_differing_from_one_face_sums(L, scheme, {convective, true}, walls), 0);
         EXPECT_GT(walls, 0);
       }
+    }
+  }
+}
+
+// One LU-SGS step as the sweeps took it cell by cell before they formed each row's terms off
+// the chain along i in lanes: the same coupling, diagonal, order of the terms and update.
+double cell_by_cell_lu_sgs_step(FlowLevel& L, const time::LuSgs& settings) {
+  const int ni = L.block.ci();
+  const int nj = L.block.cj();
+  const int nk = L.block.ck();
+  const grid::Block& g = L.block;
+  const grid::Metrics& m = g.metrics;
+  const double omega = settings.omega;
+  const double rms = time::residual_rms(L, 1.0);
+  const auto diagonal = [&](int i, int j, int k) {
+    const double radii = 1.0 / L.dt_over_volume(i, j, k);
+    return radii * (1.0 / settings.cfl + omega) + L.physical_rate * m.volume(i, j, k);
+  };
+  const auto neighbour = [&](int i, int j, int k, const Vec3& S, double speed) -> Vec5 {
+    if (S.isZero(0.0)) return Vec5::Zero();
+    const Prim& w = L.W(i, j, k);
+    const Vec5& du = L.Q(i, j, k).q;
+    const Vec5 dF = euler_flux_differential(L.U(i, j, k), w, du, S, speed, L.gas);
+    const double radius = omega * spectral_radius(w, S, speed, L.gas);
+    Vec5 c;
+    for (int v = 0; v < 5; ++v) c[v] = 0.5 * (dF[v] - radius * du[v]);
+    return c;
+  };
+  const bool periodic = L.bc.j == bc::Side::kPeriodic;
+  const auto cut_partner = [&](int i, int j) {
+    const bool cut = L.bc.k_min == bc::Side::kBody && g.topology.is_cut_face(i, j);
+    return cut ? g.topology.cut_partner_cell_j(j) : -1;
+  };
+  for (int j = 0; j < nj; ++j) {
+    for (int k = 0; k < nk; ++k) {
+      for (int i = 0; i < ni; ++i) {
+        Vec5 rhs = -L.Q(i, j, k).q;
+        if (i > 0) rhs -= neighbour(i - 1, j, k, -m.face_i(i, j, k), -g.speed_i(i, j, k));
+        if (j > 0) rhs -= neighbour(i, j - 1, k, -m.face_j(i, j, k), -g.speed_j(i, j, k));
+        if (k > 0) rhs -= neighbour(i, j, k - 1, -m.face_k(i, j, k), -g.speed_k(i, j, k));
+        if (periodic && j == nj - 1) {
+          rhs -= neighbour(i, 0, k, m.face_j(i, nj, k), g.speed_j(i, nj, k));
+        }
+        if (k == 0) {
+          const int p = cut_partner(i, j);
+          if (p >= 0 && p < j) rhs -= neighbour(i, p, 0, -m.face_k(i, j, 0), -g.speed_k(i, j, 0));
+        }
+        L.Q(i, j, k).q = rhs * (1.0 / diagonal(i, j, k));
+      }
+    }
+  }
+  for (int j = nj - 1; j >= 0; --j) {
+    for (int k = nk - 1; k >= 0; --k) {
+      for (int i = ni - 1; i >= 0; --i) {
+        Vec5 upper = Vec5::Zero();
+        if (i < ni - 1) {
+          upper += neighbour(i + 1, j, k, m.face_i(i + 1, j, k), g.speed_i(i + 1, j, k));
+        }
+        if (j < nj - 1) {
+          upper += neighbour(i, j + 1, k, m.face_j(i, j + 1, k), g.speed_j(i, j + 1, k));
+        }
+        if (k < nk - 1) {
+          upper += neighbour(i, j, k + 1, m.face_k(i, j, k + 1), g.speed_k(i, j, k + 1));
+        }
+        if (periodic && j == 0) {
+          upper += neighbour(i, nj - 1, k, -m.face_j(i, 0, k), -g.speed_j(i, 0, k));
+        }
+        if (k == 0) {
+          const int p = cut_partner(i, j);
+          if (p > j) upper += neighbour(i, p, 0, -m.face_k(i, j, 0), -g.speed_k(i, j, 0));
+        }
+        L.Q(i, j, k).q -= upper * (1.0 / diagonal(i, j, k));
+      }
+    }
+  }
+  for (int k = 0; k < nk; ++k) {
+    for (int j = 0; j < nj; ++j) {
+      for (int i = 0; i < ni; ++i) {
+        const Cons updated(Vec5(L.U(i, j, k).q + L.Q(i, j, k).q));
+        if (admissible(updated, L.gas)) L.U(i, j, k) = updated;
+      }
+    }
+  }
+  bc::update_primitives_and_ghosts(L.block, L.bc, L.free_stream, L.gas, L.U, L.W);
+  return rms;
+}
+
+// The LU-SGS sweeps form each row's couplings in j and k, across the O closure and the wake cut,
+// the i neighbour's part of its coupling and the diagonal four cells at a time, and run only the
+// recurrence along i cell by cell: every cell's increment and new state have the bits of the
+// cell-by-cell sweeps, in a developing flow on the deformed tiny grid (walls, collapsed faces,
+// the O closure, the wake cut), steady and in dual time, on fixed and on moving faces.
+TEST(LuSgs, RowsInLanesGiveTheCellByCellSweepsBits) {
+  time::Multigrid mg =
+      tiny_multigrid(SchemeCase{"jst_lu_sgs", SchemeKind::kJst, SmootherKind::kLuSgs},
+                     bc::c_o_boundaries(),
+                     free_stream_state(0.5, 17.0, 0.0, Gas{}));
+  for (int cycle = 0; cycle < 5; ++cycle) mg.cycle();
+  std::mt19937 rng(28);
+  const time::LuSgs settings{12.5, 1.0 + 1.0 / 3.0};
+  for (const bool moving : {false, true}) {
+    for (const double physical_rate : {0.0, 0.7}) {
+      SCOPED_TRACE(std::string(moving ? "moving" : "fixed") +
+                   (physical_rate > 0.0 ? ", dual time" : ", steady"));
+      FlowLevel L = mg.finest();
+      if (moving) {
+        const grid::Metrics& m = L.block.metrics;
+        L.block.face_speed = grid::FaceScalars{random_speeds(m.face_i, rng),
+                                               random_speeds(m.face_j, rng),
+                                               random_speeds(m.face_k, rng)};
+      }
+      L.physical_rate = physical_rate;
+      FlowLevel cell_by_cell = L;
+      const double rms = time::lu_sgs_step(L, settings);
+      EXPECT_EQ(rms, cell_by_cell_lu_sgs_step(cell_by_cell, settings));
+      int differing = 0;
+      int moved = 0;
+      int cut = 0;
+      for (int k = 0; k < L.block.ck(); ++k) {
+        for (int j = 0; j < L.block.cj(); ++j) {
+          for (int i = 0; i < L.block.ci(); ++i) {
+            const bool same =
+                std::memcmp(&L.Q(i, j, k), &cell_by_cell.Q(i, j, k), sizeof(Cons)) == 0 &&
+                std::memcmp(&L.U(i, j, k), &cell_by_cell.U(i, j, k), sizeof(Cons)) == 0;
+            differing += same ? 0 : 1;
+            moved += L.Q(i, j, k).q.squaredNorm() > 0.0 ? 1 : 0;
+            cut += k == 0 && L.block.topology.is_cut_face(i, j) ? 1 : 0;
+          }
+        }
+      }
+      EXPECT_EQ(differing, 0);
+      EXPECT_GT(cut, 0);
+      EXPECT_EQ(L.bc.j, bc::Side::kPeriodic);
+      EXPECT_GT(moved, L.block.ci() * L.block.cj() * L.block.ck() / 2);
     }
   }
 }
